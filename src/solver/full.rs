@@ -563,6 +563,10 @@ pub struct FullSimulation<'a> {
     s_v: DMatrix<f64>,
     c_eff: DMatrix<f64>,
     fast: Option<DMatrix<f64>>,
+    /// The vehicle block of the last Newton step with nonlinear suspension
+    /// tangents (S_v + K_t) and its inverse: the yaw dampers below their
+    /// blow-off and open bump stops leave it unchanged from step to step.
+    block_inverse: Option<(DMatrix<f64>, DMatrix<f64>)>,
     track_active: bool,
     time: f64,
     step: usize,
@@ -680,6 +684,7 @@ impl<'a> FullSimulation<'a> {
             s_v,
             c_eff,
             fast,
+            block_inverse: None,
             track_active: false,
             time: 0.0,
             step: 0,
@@ -1278,7 +1283,7 @@ impl<'a> FullSimulation<'a> {
             );
             // Loads from the unknowns and the current patch geometry.
             y.iter_mut().for_each(|v| *v = 0.0);
-            gen_f.fill(0.0);
+            gen_f.as_mut_slice().fill(0.0);
             for c in 0..nw {
                 let (w, rail) = self.wheels[c];
                 let side = rail.side();
@@ -1326,8 +1331,8 @@ impl<'a> FullSimulation<'a> {
                         0.0
                     };
             }
-            jac.fill(0.0);
-            res.fill(0.0);
+            jac.as_mut_slice().fill(0.0);
+            res.as_mut_slice().fill(0.0);
             // How a quantity read at wheel c's channels (combination `coefs`
             // of its vertical, lateral and roll rail displacements, local
             // compliances included) depends on the unknowns through the
@@ -1618,11 +1623,11 @@ impl<'a> FullSimulation<'a> {
             // Vehicle rows: S_v q − r_v − F_static − Σ F_c + K q_c + C q̇_c − F_frame − f_nl = 0.
             let mut rv =
                 s_v * &qv - &r_v - &self.vehicle.static_contact_load - &gen_f + &k_qc - &f_frame;
-            kt.fill(0.0);
+            kt.as_mut_slice().fill(0.0);
             let mut nonlinear_active = false;
             if let Some(nl) = &self.vehicle.nonlinear {
-                fnl.fill(0.0);
-                ct.fill(0.0);
+                fnl.as_mut_slice().fill(0.0);
+                ct.as_mut_slice().fill(0.0);
                 let qa = &qv + &qc;
                 let qda = &qdv + &qcd;
                 nl.add(&qa, &qda, &mut fnl, &mut kt, &mut ct);
@@ -1699,8 +1704,19 @@ impl<'a> FullSimulation<'a> {
             let cm = DMatrix::from_fn(nv, pa, |r, c| jac[(p + r, active[c])]);
             let r1 = DVector::from_fn(pa, |r, _| res[active[r]]);
             let r2 = res.rows(p, nv).into_owned();
-            let (dx1, dx2) = match (fast, nonlinear_active) {
-                (Some(sv_inv), false) => {
+            // The vehicle block's inverse: S_v's, or that of S_v + K_t with
+            // the suspension tangents, kept while the block does not change.
+            let block_inv = if nonlinear_active {
+                let block = s_v + &kt;
+                if !matches!(&self.block_inverse, Some((b, _)) if *b == block) {
+                    self.block_inverse = block.clone().try_inverse().map(|inv| (block, inv));
+                }
+                self.block_inverse.as_ref().map(|(_, inv)| inv)
+            } else {
+                fast
+            };
+            let (dx1, dx2) = match block_inv {
+                Some(sv_inv) => {
                     // Block elimination of the vehicle (its block is S_v).
                     let e = sv_inv * &cm;
                     let y2 = sv_inv * &r2;
@@ -1709,7 +1725,7 @@ impl<'a> FullSimulation<'a> {
                     let dx2 = y2 - &e * &dx1;
                     (dx1, dx2)
                 }
-                _ => {
+                None => {
                     let mut full = DMatrix::zeros(pa + nv, pa + nv);
                     full.view_mut((0, 0), (pa, pa)).copy_from(&a);
                     full.view_mut((0, pa), (pa, nv)).copy_from(&b);
@@ -1756,7 +1772,7 @@ impl<'a> FullSimulation<'a> {
                     cause: "non-finite contact force".into(),
                 });
             }
-            if it == 40 {
+            if it == MAX_ITERATIONS {
                 return Err(SolverError::Newton {
                     time: self.time,
                     step: self.step,

@@ -55,6 +55,9 @@ use faer::sparse::SparseColMat;
 use nalgebra::{DMatrix, DVector};
 use std::time::Instant;
 
+/// Newton iterates per step before the step fails.
+const MAX_ITERATIONS: usize = 60;
+
 /// A failure of a time-domain run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SolverError {
@@ -676,7 +679,7 @@ impl<'a> Simulation<'a> {
                 y[gap0 + j] = -x[nq + j];
             }
         };
-        for it in 1..=60 {
+        for it in 1..=MAX_ITERATIONS {
             load(&x, &mut y, &self.q_force);
             for i in 0..m {
                 z[i] = z_star[i] + (0..m).map(|k| g[(i, k)] * y[k]).sum::<f64>();
@@ -832,7 +835,7 @@ impl<'a> Simulation<'a> {
         Err(SolverError::Newton {
             time: self.time,
             step: self.step,
-            cause: "no convergence in 60 iterations".into(),
+            cause: format!("no convergence in {MAX_ITERATIONS} iterations"),
         })
     }
 

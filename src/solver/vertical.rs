@@ -684,7 +684,7 @@ impl<'a> Simulation<'a> {
             for i in 0..m {
                 z[i] = z_star[i] + (0..m).map(|k| g[(i, k)] * y[k]).sum::<f64>();
             }
-            jac.fill(0.0);
+            jac.as_mut_slice().fill(0.0);
             // Contacts.
             if let Some(v) = veh {
                 for c in 0..nw {
@@ -754,13 +754,13 @@ impl<'a> Simulation<'a> {
                 for c in 0..nw {
                     rv.axpy(x[c] - v.wheels[c].static_load, &v.wheels[c].direction, 1.0);
                 }
-                kt.fill(0.0);
+                kt.as_mut_slice().fill(0.0);
                 if let Some(nl) = &v.nonlinear {
                     for i in 0..nv {
                         qd[i] = coef.velocity(q[i], self.veh.q[i], self.veh.qd[i], self.veh.qdd[i]);
                     }
-                    fnl.fill(0.0);
-                    ct.fill(0.0);
+                    fnl.as_mut_slice().fill(0.0);
+                    ct.as_mut_slice().fill(0.0);
                     let qo = q.into_owned();
                     nl.add(&qo, &qd, &mut fnl, &mut kt, &mut ct);
                     rv -= &fnl;

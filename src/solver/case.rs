@@ -655,6 +655,7 @@ pub fn run_case(case: &CaseFile, base: Option<&Path>) -> Result<CaseOutput, Case
 
     let (x0, x1) = model.rail_range();
     let end_zone = params.end_zone_length(o.ballast_stiffness);
+    let zone = monitored_zone(&model, end_zone, "1.25·π·L of seed section 5")?;
     let wheel_pos = input.wheel_positions();
     let xmax = wheel_pos
         .iter()
@@ -674,7 +675,7 @@ pub fn run_case(case: &CaseFile, base: Option<&Path>) -> Result<CaseOutput, Case
         start_x,
         end_x: x1 - xmin,
         duration: case.duration.map_or(0.0, |d| d.0),
-        monitor: (x0 + end_zone, x1 - end_zone),
+        monitor: zone,
         output_every,
         irregularity,
         energy: false,
@@ -705,7 +706,7 @@ pub fn run_case(case: &CaseFile, base: Option<&Path>) -> Result<CaseOutput, Case
             full: None,
             wheels,
             ws_of,
-            zone: (x0 + end_zone, x1 - end_zone),
+            zone,
             end_zone,
             geometry,
             start_x,
@@ -768,6 +769,32 @@ pub fn monitor_margin(params: &TrackParams, ballast_k: f64, wheel_x: &[f64]) -> 
     xs.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
     let base = xs.windows(2).map(|w| w[1] - w[0]).fold(0.0, f64::max);
     params.end_zone_length(ballast_k) + base
+}
+
+/// The monitored zone `(x0 + margin, x1 - margin)` of the flexible rail
+/// `(x0, x1)`, or an error on field `sleepers` when no sleeper stands in it
+/// (every maximum would be empty).
+fn monitored_zone(model: &TrackModel, margin: f64, why: &str) -> Result<(f64, f64), CaseError> {
+    let (x0, x1) = model.rail_range();
+    let zone = (x0 + margin, x1 - margin);
+    let n = model.n_sleepers();
+    let inside = (0..n)
+        .map(|i| model.sleeper_x(i))
+        .any(|x| x >= zone.0 && x <= zone.1);
+    if inside {
+        return Ok(zone);
+    }
+    let spacing = if n > 1 { model.sleeper_x(1) } else { x1 - x0 };
+    let needed = ((2.0 * margin) / spacing).ceil() as usize + 2;
+    Err(ConfigError::new(
+        "case",
+        "sleepers",
+        format!(
+            "{n} sleepers leave no sleeper in the monitored zone: the flexible rail is {:.2} m long and {margin:.2} m is discarded at each end ({why}); give at least {needed} sleepers",
+            x1 - x0
+        ),
+    )
+    .into())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -908,6 +935,11 @@ fn run_full(
     let (x0, x1) = model.rail_range();
     let wx: Vec<f64> = fv.wheelsets.iter().map(|w| w.x).collect();
     let end_zone = monitor_margin(params, o.ballast_stiffness, &wx);
+    let zone = monitored_zone(
+        &model,
+        end_zone,
+        "1.25·π·L of seed section 5 plus the longest wheelset spacing",
+    )?;
     let xmax = wx.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let xmin = wx.iter().copied().fold(f64::INFINITY, f64::min);
     let lead = case.lead_in.map_or(DEFAULT_LEAD_IN, |l| l.0);
@@ -934,7 +966,7 @@ fn run_full(
         scheme: Newmark::AVERAGE_ACCELERATION,
         start_x,
         end_x: x1 - xmin,
-        monitor: (x0 + end_zone, x1 - end_zone),
+        monitor: zone,
         output_every,
         geometry,
         irregularity: match read(&case.irregularity, "vertical_mm")? {
@@ -980,7 +1012,7 @@ fn run_full(
             full: Some(fr),
             wheels,
             ws_of,
-            zone: (x0 + end_zone, x1 - end_zone),
+            zone,
             end_zone,
             geometry,
             start_x,

@@ -773,8 +773,9 @@ impl<'a> FullSimulation<'a> {
                 Ok((_, q, _)) => q,
                 Err(e) => {
                     result = Err(SolverError::Setup(format!(
-                        "settling into the quasi-static curving state ({:.0} % of the curve): {e}",
-                        100.0 * lam
+                        "settling into the quasi-static curving state ({:.0} % of the curve, whose cant deficiency is {:.0} mm at this speed): {e}",
+                        100.0 * lam,
+                        1e3 * target.cant_deficiency(self.spec.speed)
                     )));
                     break;
                 }

@@ -180,9 +180,24 @@ impl Layout {
     /// Reads a measured layout from a CSV file.
     pub fn load_csv(path: &Path) -> Result<Layout, LayoutError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| LayoutError::File {
-            origin: origin.clone(),
-            message: format!("cannot read: {e}"),
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            // A word of letters that is no file was meant as a layout string.
+            let word = origin.trim();
+            let letters = !word.is_empty() && word.chars().all(|c| c.is_ascii_alphabetic());
+            let message = match parse_pattern(word) {
+                Err(LayoutError::BadLetter { index, letter })
+                    if letters && e.kind() == std::io::ErrorKind::NotFound =>
+                {
+                    format!(
+                        "no such layout file, and not a layout string either: character {index} is `{letter}`; a layout string holds only S (sound) and V (ineffective)"
+                    )
+                }
+                _ => format!("cannot read: {e}"),
+            };
+            LayoutError::File {
+                origin: origin.clone(),
+                message,
+            }
         })?;
         read_csv(&text, &origin)
     }
@@ -479,5 +494,20 @@ mod tests {
         assert!(is_pattern("vss"));
         assert!(!is_pattern("site.csv"));
         assert!(!is_pattern(""));
+    }
+
+    #[test]
+    fn a_mistyped_layout_string_is_named_as_such() {
+        // Neither a file nor a layout string: the message says both.
+        let e = Layout::load_csv(Path::new("SSVXS"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("not a layout string either"), "{e}");
+        assert!(e.contains("character 4 is `X`"), "{e}");
+        // A missing file that is no word stays a file error.
+        let e = Layout::load_csv(Path::new("no/such/site.csv"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no/such/site.csv: cannot read"), "{e}");
     }
 }

@@ -445,6 +445,41 @@ fn one_void_case_reproduces_the_seeds_qualitative_findings() {
 }
 
 #[test]
+fn a_section_too_short_for_its_monitored_zone_is_an_error_not_an_empty_table() {
+    // 3 sleepers: the discarded end zones (1.25·π·L each) overlap, so no
+    // sleeper is monitored; the run must refuse rather than write maxima of
+    // nothing. The same on a curve, where the margin adds the longest
+    // wheelset spacing.
+    for (extra, needed) in [("", "12"), ("radius: 1200 m\ncant: 150 mm\n", "")] {
+        let case = CaseFile::from_yaml(
+            &format!("vehicle: class91\nspeed: 161 km/h\nsleepers: 3\n{extra}"),
+            "short.yaml",
+        )
+        .unwrap();
+        let Err(e) = run_case(&case, None) else {
+            panic!("a run with no monitored sleeper must fail");
+        };
+        let e = e.to_string();
+        assert!(e.contains("field `sleepers`"), "{e}");
+        assert!(e.contains("no sleeper in the monitored zone"), "{e}");
+        assert!(e.contains(&format!("give at least {needed}")), "{e}");
+    }
+    // The smallest section the message asks for runs and has maxima.
+    let case = CaseFile::from_yaml(
+        "vehicle: class91\nspeed: 161 km/h\nsleepers: 12\noutputs: {histories: false}\n",
+        "short.yaml",
+    )
+    .unwrap();
+    let out = run_case(&case, None).unwrap();
+    assert!(!out.summary["sleepers"].as_array().unwrap().is_empty());
+    // A sleeper under a 107.5 kN wheel carries a good part of it.
+    let pad = out.summary["max"]["pad_force_kn"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!(pad > 0.3 * 107.5 && pad < 107.5, "{pad}");
+}
+
+#[test]
 fn a_numerical_blow_up_stops_the_run_with_time_step_and_cause() {
     let p = seed_track();
     let m = vertical_model(&p, &[]);

@@ -9,7 +9,7 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "voidtrack", version, about = "Hanging sleepers: standards, flexible-track dynamics, reports", long_about = None)]
+#[command(name = "voidtrack", version = concat!(env!("CARGO_PKG_VERSION"), " (build ", env!("VOIDTRACK_SOURCE_FINGERPRINT"), ")"), about = "Hanging sleepers: standards, flexible-track dynamics, reports", long_about = None)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

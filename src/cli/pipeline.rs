@@ -31,7 +31,7 @@ use voidtrack::embedded::{self, Kind};
 use voidtrack::pipeline::report_input;
 use voidtrack::pipeline::results::{STUDY_FILE, read_results};
 use voidtrack::pipeline::site::{Site, assess};
-use voidtrack::pipeline::study::{Study, StudyMeta, is_study};
+use voidtrack::pipeline::study::{BUILD, Study, StudyMeta, is_study};
 use voidtrack::pipeline::sweep::{Event, Shard, SweepSummary, simulate};
 use voidtrack::reduce::{Measure, TABLES, Tables, reduce_with_traces};
 
@@ -48,7 +48,17 @@ impl Progress {
 
     fn event(&self, e: &Event<'_>) {
         match e {
-            Event::Start { .. } => {}
+            Event::Start { stale, .. } => {
+                if *stale > 0 {
+                    let line = format!(
+                        "{stale} case(s) finished earlier by another build of voidtrack (build {BUILD} now) are run again"
+                    );
+                    match &self.bar {
+                        Some(b) => b.println(line),
+                        None => eprintln!("{line}"),
+                    }
+                }
+            }
             Event::Done {
                 case,
                 error,

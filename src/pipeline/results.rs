@@ -15,8 +15,9 @@
 //! `case_json` the canonical case file the id is made from.
 //!
 //! Per-case result columns: the case columns above but `case_index`, then
-//! `status` (`ok` or `error`), `error` (the message), `wall_time_s`, and one
-//! row per maximum:
+//! `build` (the fingerprint of the source that computed the case,
+//! [`BUILD`]), `status` (`ok` or `error`), `error` (the message),
+//! `wall_time_s`, and one row per maximum:
 //!
 //! | column | holds |
 //! |---|---|
@@ -43,7 +44,7 @@
 //! [`crate::reduce::TRACE_COLUMNS`].
 
 use super::PipelineError;
-use super::study::{PROGRAM, Plan, PlannedCase, StudyMeta};
+use super::study::{BUILD, PROGRAM, Plan, PlannedCase, StudyMeta};
 use crate::frame::Rail;
 use crate::reduce::Measure;
 use crate::solver::case::CaseOutput;
@@ -158,6 +159,7 @@ pub fn case_frame(
         "cant_deficiency_mm" => vec![case.cant_deficiency_mm; n],
         "case_json" => rep(&case.case_json),
         "program" => rep(PROGRAM),
+        "build" => rep(BUILD),
         "status" => rep(status),
         "error" => vec![error; n],
         "wall_time_s" => vec![wall_time_s; n],
@@ -344,17 +346,31 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
 
 /// Whether `out` holds a finished, successful result for `id`.
 pub fn finished_ok(out: &Path, id: &str) -> bool {
+    ok_result_build(out, id).is_some_and(|b| b.as_deref() == Some(BUILD))
+}
+
+/// Whether case `id` has a result file with `status = ok` that another
+/// build made (or one that did not record its build): a stale result, which
+/// a rerun repeats.
+pub fn stale_ok(out: &Path, id: &str) -> bool {
+    ok_result_build(out, id).is_some_and(|b| b.as_deref() != Some(BUILD))
+}
+
+/// For a result file of case `id` with `status = ok`: the build that made
+/// it (`None` inside when it did not record one); `None` when there is no
+/// such file.
+fn ok_result_build(out: &Path, id: &str) -> Option<Option<String>> {
     let p = case_file(out, id);
     if !p.is_file() {
-        return false;
+        return None;
     }
-    let Ok(df) = read_parquet(&p) else {
-        return false;
+    let df = read_parquet(&p).ok()?;
+    let first = |name: &str| -> Option<String> {
+        df.column(name)
+            .ok()
+            .and_then(|c| c.str().ok().and_then(|s| s.get(0).map(str::to_string)))
     };
-    df.column("status")
-        .ok()
-        .and_then(|c| c.str().ok().and_then(|s| s.get(0).map(|v| v == "ok")))
-        .unwrap_or(false)
+    (first("status").as_deref() == Some("ok")).then(|| first("build"))
 }
 
 /// The results of one or more folders (shards of one study).
@@ -605,6 +621,36 @@ fn empty_results() -> DataFrame {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_result_of_another_build_is_not_finished() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path();
+        std::fs::create_dir_all(out.join(CASES_DIR)).unwrap();
+        let write = |id: &str, status: &str, build: Option<&str>| {
+            let mut df = df!("case_id" => [id], "status" => [status]).unwrap();
+            if let Some(b) = build {
+                df.with_column(Column::new("build".into(), [b])).unwrap();
+            }
+            write_parquet(&case_file(out, id), &mut df).unwrap();
+        };
+        write("same", "ok", Some(BUILD));
+        write("other", "ok", Some("0123456789abcdef"));
+        write("unrecorded", "ok", None);
+        write("failed", "error", Some(BUILD));
+        assert!(finished_ok(out, "same"));
+        assert!(!finished_ok(out, "other"));
+        assert!(!finished_ok(out, "unrecorded"));
+        assert!(!finished_ok(out, "failed"));
+        assert!(!finished_ok(out, "missing"));
+        // Stale: an ok result of another (or an unrecorded) build only.
+        assert!(stale_ok(out, "other"));
+        assert!(stale_ok(out, "unrecorded"));
+        assert!(!stale_ok(out, "same"));
+        assert!(!stale_ok(out, "failed"));
+        assert!(!stale_ok(out, "missing"));
+        assert_eq!(BUILD.len(), 16);
+    }
 
     #[test]
     fn results_of_an_earlier_program_are_read_with_null_new_columns() {

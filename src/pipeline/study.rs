@@ -69,6 +69,13 @@ use std::path::{Path, PathBuf};
 /// The program that writes the files, as recorded in them.
 pub const PROGRAM: &str = concat!("voidtrack ", env!("CARGO_PKG_VERSION"));
 
+/// The fingerprint of the source that computes results (`build.rs`: every
+/// file under `src/` but the report and CLI code, and `Cargo.lock`). Each
+/// per-case result records it; a rerun repeats a finished case made by a
+/// different build, so that a changed solver leaves no stale result behind.
+/// Case ids do not include it: they stay derived from the inputs.
+pub const BUILD: &str = env!("VOIDTRACK_SOURCE_FINGERPRINT");
+
 /// Case-file fields a study sets itself (from `layouts:`), so `case:` and
 /// `matrix:` may not.
 const RESERVED: [&str; 3] = ["layout", "voids", "name"];

@@ -8,8 +8,10 @@
 //! - Each finished case is written to `cases/<case_id>.parquet` atomically
 //!   ([`crate::fsio`]): a file that exists is complete, so a killed sweep
 //!   loses at most the cases that were running.
-//! - A rerun skips every case whose file holds `status = ok`; failed cases
-//!   are run again.
+//! - A rerun skips every case whose file holds `status = ok` and was made
+//!   by this build ([`super::study::BUILD`], a fingerprint of the source
+//!   that computes results); failed cases, and finished ones of another
+//!   build (stale after a solver change), are run again.
 //! - A case that fails (a bad input found late, a solver error, even a
 //!   panic) is written as an error row with its message, and the sweep goes
 //!   on.
@@ -18,7 +20,7 @@
 //!   speeds); the union of the N shards is the whole list.
 
 use super::PipelineError;
-use super::results::{case_file, case_frame, finished_ok, write_case_list};
+use super::results::{case_file, case_frame, finished_ok, stale_ok, write_case_list};
 use super::study::{Plan, PlannedCase};
 use crate::solver::case::run_case;
 use crate::table::{TableError, write_parquet};
@@ -81,6 +83,8 @@ pub enum Event<'a> {
         in_shard: usize,
         /// Finished earlier (skipped).
         skipped: usize,
+        /// Of those to run: finished earlier by another build (stale).
+        stale: usize,
         /// To run now.
         to_run: usize,
     },
@@ -119,6 +123,8 @@ pub struct SweepSummary {
     pub in_shard: usize,
     /// Finished earlier, skipped.
     pub skipped: usize,
+    /// Of those run now: finished earlier by another build, run again.
+    pub stale: usize,
     /// Run now (ok or failed).
     pub ran: usize,
     /// The failed cases of this run.
@@ -204,9 +210,11 @@ pub fn simulate(
         .filter(|c| !finished_ok(out, &c.id))
         .collect();
     let skipped = in_shard.len() - todo.len();
+    let stale = todo.iter().filter(|c| stale_ok(out, &c.id)).count();
     on_event(&Event::Start {
         in_shard: in_shard.len(),
         skipped,
+        stale,
         to_run: todo.len(),
     });
     let base: Option<PathBuf> = plan.meta.base_dir.as_ref().map(PathBuf::from);
@@ -241,6 +249,7 @@ pub fn simulate(
         total: plan.cases.len(),
         in_shard: in_shard.len(),
         skipped,
+        stale,
         ran: to_run,
         failures: failures.into_iter().map(|f| f.1).collect(),
         wall_time_s: t0.elapsed().as_secs_f64(),

@@ -14,7 +14,7 @@
 site: example-site
 title: "Up Main, 30 sleepers measured for voids (example)"
 line_speed: 125 mph
-radius: tangent
+radius: tangent          # a curve: e.g. `radius: 1200 m` with its `cant: 150 mm` (full 3D runs)
 vehicle: class91
 track: ballasted-60e1
 ballast_stiffness: 60 kN/mm

@@ -6,6 +6,7 @@
 //! title: ...                     # optional
 //! line_speed: 125 mph            # the permissible line speed
 //! radius: tangent                # or a radius, e.g. 1200 m (selects the standard's curvature band)
+//! cant: 150 mm                   # a curve's cant (required on a curve, not allowed on tangent track)
 //! vehicle: class91               # built-in name or path
 //! track: ballasted-60e1          # built-in name or path
 //! ballast_stiffness: 60 kN/mm    # the site's ballast stiffness class (per sleeper end)
@@ -32,10 +33,14 @@
 //! The measured stretch is placed in the middle of the flexible section
 //! (its sleeper 0 at sleeper `(n − len)/2`), so that its voids lie in the
 //! monitored zone; the measured gaps are simulated as they are (a sleeper
-//! marked ineffective without a gap counts for the standard only). The
-//! vertical solver runs tangent track; on a curved site the radius selects
-//! the standard's band and the dynamics are those of tangent track until
-//! the full model takes curves.
+//! marked ineffective without a gap counts for the standard only).
+//!
+//! On tangent track the cases run the vertical solver. On a curve the radius
+//! selects the standard's curvature band and the cases run the full 3D
+//! vehicle through the curve with its cant (profile contact, FASTSIM): each
+//! candidate speed then has its own cant deficiency, and the assessment adds
+//! the lateral quantities (Y/Q against the Nadal limit, lateral wheel-rail
+//! and ballast forces, rail lateral bending stress).
 
 use super::PipelineError;
 use super::results::read_results;
@@ -68,6 +73,9 @@ pub struct SiteFile {
     /// `tangent` or a radius.
     #[serde(default = "tangent")]
     pub radius: String,
+    /// The cant of a curved site (required on a curve).
+    #[serde(default)]
+    pub cant: Option<Length>,
     /// Vehicle.
     pub vehicle: String,
     /// Track.
@@ -170,9 +178,34 @@ impl Site {
         if file.ballast_stiffness.0.is_nan() || file.ballast_stiffness.0 <= 0.0 {
             return Err(err("ballast_stiffness", "must be > 0 kN/mm".into()));
         }
-        file.radius
+        let radius = file
+            .radius
             .parse::<Radius>()
             .map_err(|e| err("radius", e))?;
+        match (radius, file.cant) {
+            (Radius::Curve(_), None) => {
+                return Err(err(
+                    "cant",
+                    "a curved site needs its cant (for example `cant: 150 mm`, 0 to 200 mm): its cases run the full 3D vehicle through the curve".into(),
+                ));
+            }
+            (Radius::Tangent, Some(c)) if c.0 != 0.0 => {
+                return Err(err(
+                    "cant",
+                    format!(
+                        "{:.0} mm of cant on tangent track: give the curve's `radius`, or leave `cant` out",
+                        c.mm()
+                    ),
+                ));
+            }
+            (_, Some(c)) if !(0.0..=0.2).contains(&c.0) => {
+                return Err(err(
+                    "cant",
+                    format!("{:.0} mm: allowed 0 to 200 mm", c.mm()),
+                ));
+            }
+            _ => {}
+        }
         for key in [
             "layout",
             "voids",
@@ -182,6 +215,8 @@ impl Site {
             "track",
             "ballast_stiffness",
             "gap",
+            "radius",
+            "cant",
         ] {
             if file.case.contains_key(key) {
                 return Err(err(
@@ -245,6 +280,13 @@ impl Site {
         );
         case.entry("outputs".into())
             .or_insert_with(|| serde_yaml::from_str("{histories: false}").expect("yaml"));
+        if let Ok(Radius::Curve(r)) = f.radius.parse::<Radius>() {
+            case.insert("radius".into(), serde_yaml::to_value(r).expect("a length"));
+            case.insert(
+                "cant".into(),
+                serde_yaml::to_value(f.cant.unwrap_or(Length(0.0))).expect("a length"),
+            );
+        }
         let layout = LayoutSpec {
             name: f.site.clone(),
             pattern: None,
@@ -326,6 +368,8 @@ pub struct SpeedCheck {
     pub speed_mph: f64,
     /// km/h.
     pub speed_kmh: f64,
+    /// The cant deficiency at this speed, mm (0 on tangent track).
+    pub cant_deficiency_mm: f64,
     /// The standard's band for this speed.
     pub speed_band: String,
     /// The layout complies with that band.
@@ -357,6 +401,8 @@ pub struct Assessment {
     pub line_speed_kmh: f64,
     /// `tangent` or the radius.
     pub radius: String,
+    /// The cant, mm (0 on tangent track).
+    pub cant_mm: f64,
     /// The standard's name.
     pub standard: String,
     /// The limits file.
@@ -466,11 +512,9 @@ pub fn assess(
             .find(|(k, _)| (k - v.kmh()).abs() < 1e-4)
             .map(|(_, id)| id.clone())
             .unwrap_or_default();
-        let twin = plan
-            .cases
-            .iter()
-            .find(|c| c.id == id)
-            .and_then(|c| c.nominal_id.clone());
+        let planned = plan.cases.iter().find(|c| c.id == id);
+        let twin = planned.and_then(|c| c.nominal_id.clone());
+        let cant_deficiency_mm = planned.map_or(0.0, |c| c.cant_deficiency_mm);
         let errors: Vec<String> = case_ids
             .iter()
             .enumerate()
@@ -496,7 +540,7 @@ pub fn assess(
         let nom = f64s(&mine, "nominal_max_value").map_err(polars)?;
         let inc = f64s(&mine, "increase_pct").map_err(polars)?;
         let sl = f64s(&mine, "sleeper").map_err(polars)?;
-        let maxima: Vec<SiteMaximum> = Measure::SIMULATED
+        let maxima: Vec<SiteMaximum> = Measure::ALL
             .iter()
             .filter_map(|m| {
                 let i = q.iter().position(|x| x.as_deref() == Some(m.key()))?;
@@ -551,6 +595,7 @@ pub fn assess(
         checks_out.push(SpeedCheck {
             speed_mph: v.mph(),
             speed_kmh: v.kmh(),
+            cant_deficiency_mm,
             speed_band: verdict.speed_band.clone(),
             complies: verdict.compliant,
             violations: verdict
@@ -615,6 +660,7 @@ pub fn assess(
         line_speed_mph: f.line_speed.mph(),
         line_speed_kmh: f.line_speed.kmh(),
         radius: f.radius.clone(),
+        cant_mm: f.cant.map_or(0.0, |c| c.mm()),
         standard: standard.name.clone(),
         limits: limits.origin.clone(),
         vehicle: f.vehicle.clone(),
@@ -670,13 +716,22 @@ impl fmt::Display for Assessment {
                 crate::standards::check::ranges(&self.ineffective)
             }
         )?;
+        let curve = self.radius != "tangent";
         writeln!(
             f,
             "{} at {:.0} mph ({:.0} km/h), {}, {} on {} kN/mm ballast, limits {}",
             self.standard,
             self.line_speed_mph,
             self.line_speed_kmh,
-            self.radius,
+            if curve {
+                format!(
+                    "{} curve with {} mm cant (full 3D runs)",
+                    self.radius,
+                    crate::standards::trim_number(self.cant_mm)
+                )
+            } else {
+                self.radius.clone()
+            },
             self.vehicle,
             crate::standards::trim_number(self.ballast_stiffness_kn_per_mm),
             self.limits
@@ -687,36 +742,69 @@ impl fmt::Display for Assessment {
             self.cases_run, self.simulation_wall_time_s
         )?;
         writeln!(f)?;
+        // The columns: the vertical quantities, and on a curve those
+        // lateral ones the engineer reads first.
+        let shown: Vec<Measure> = Measure::SIMULATED
+            .into_iter()
+            .chain(
+                [
+                    Measure::DerailmentQuotient,
+                    Measure::LateralForce,
+                    Measure::LateralBallastForce,
+                    Measure::RailLateralStress,
+                ]
+                .into_iter()
+                .filter(|m| {
+                    self.speeds
+                        .iter()
+                        .any(|c| c.maxima.iter().any(|x| x.quantity == *m))
+                }),
+            )
+            .collect();
+        let headers: Vec<String> = shown
+            .iter()
+            .map(|m| format!("{} ({})", m.label(), m.unit()))
+            .collect();
+        let widths: Vec<usize> = headers.iter().map(|h| h.chars().count().max(16)).collect();
         write!(f, "{:<16} {:<22}", "speed", "standard")?;
-        for m in Measure::SIMULATED {
-            write!(f, " {:>22}", format!("{} ({})", m.label(), m.unit()))?;
+        for (h, w) in headers.iter().zip(&widths) {
+            write!(f, " {h:>w$}")?;
         }
         writeln!(f, "  limits")?;
         for c in &self.speeds {
             write!(
                 f,
                 "{:<16} {:<22}",
-                format!("{:.0} mph", c.speed_mph),
+                if curve {
+                    format!("{:.0} mph D {:.0}", c.speed_mph, c.cant_deficiency_mm)
+                } else {
+                    format!("{:.0} mph", c.speed_mph)
+                },
                 format!(
                     "{} {}",
                     if c.complies { "complies" } else { "BREAKS" },
                     c.speed_band
                 )
             )?;
-            for m in Measure::SIMULATED {
+            for (m, w) in shown.iter().zip(&widths) {
                 let cell = c
                     .maxima
                     .iter()
-                    .find(|x| x.quantity == m)
+                    .find(|x| x.quantity == *m)
                     .map(|x| {
+                        let digits = if *m == Measure::DerailmentQuotient {
+                            3
+                        } else {
+                            1
+                        };
                         format!(
-                            "{:.1} ({})",
+                            "{:.digits$} ({})",
                             x.value.unwrap_or(f64::NAN),
                             x.increase_pct.map_or("–".into(), |p| format!("{p:+.1}%"))
                         )
                     })
                     .unwrap_or_else(|| "–".into());
-                write!(f, " {cell:>22}")?;
+                write!(f, " {cell:>w$}")?;
             }
             let failed: Vec<&str> = c
                 .limits

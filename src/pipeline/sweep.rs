@@ -22,13 +22,12 @@
 use super::PipelineError;
 use super::results::{case_file, case_frame, finished_ok, stale_ok, write_case_list};
 use super::study::{Plan, PlannedCase};
-use crate::solver::case::run_case;
+use crate::solver::case::{CaseOutput, run_case};
 use crate::table::{TableError, write_parquet};
 use rayon::prelude::*;
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// One slice of a case list: shard `index` (1-based) of `count`.
@@ -150,9 +149,9 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
     }
 }
 
-/// Runs one case and writes its result file; returns the error message
-/// when the case failed.
-fn run_one(case: &PlannedCase, out: &Path, base: Option<&Path>) -> (Option<String>, f64) {
+/// Runs one case on the solver (a panic becomes an error message); returns
+/// the outcome and its wall time.
+fn compute_one(case: &PlannedCase, base: Option<&Path>) -> (Result<CaseOutput, String>, f64) {
     let t0 = Instant::now();
     let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run_case(&case.case, base)));
     let output = match run {
@@ -160,7 +159,18 @@ fn run_one(case: &PlannedCase, out: &Path, base: Option<&Path>) -> (Option<Strin
         Ok(Err(e)) => Err(e.to_string()),
         Err(p) => Err(panic_message(p)),
     };
-    let mut outcome = match &output {
+    (output, t0.elapsed().as_secs_f64())
+}
+
+/// Writes a computed case's histories (when it asks for them) and its result
+/// file; returns the error message when the case failed.
+fn write_one(
+    case: &PlannedCase,
+    out: &Path,
+    output: &Result<CaseOutput, String>,
+    wall: f64,
+) -> Option<String> {
+    let mut outcome = match output {
         Ok(o) => {
             if case.case.outputs.histories {
                 o.write(&out.join(super::results::CASES_DIR).join(&case.id), true)
@@ -172,9 +182,8 @@ fn run_one(case: &PlannedCase, out: &Path, base: Option<&Path>) -> (Option<Strin
         }
         Err(m) => Err(m.clone()),
     };
-    let wall = t0.elapsed().as_secs_f64();
     let path = case_file(out, &case.id);
-    let write = |outcome: Result<&crate::solver::case::CaseOutput, String>| -> Result<(), String> {
+    let write = |outcome: Result<&CaseOutput, String>| -> Result<(), String> {
         let mut df = case_frame(case, outcome, wall).map_err(|e| {
             TableError::Polars {
                 path: path.display().to_string(),
@@ -189,7 +198,7 @@ fn run_one(case: &PlannedCase, out: &Path, base: Option<&Path>) -> (Option<Strin
         let _ = write(Err(m.clone()));
         outcome = Err(m);
     }
-    (outcome.err(), wall)
+    outcome.err()
 }
 
 /// Runs the cases of `shard` of `plan` into results folder `out`.
@@ -218,32 +227,49 @@ pub fn simulate(
         to_run: todo.len(),
     });
     let base: Option<PathBuf> = plan.meta.base_dir.as_ref().map(PathBuf::from);
-    let done = AtomicUsize::new(0);
     let to_run = todo.len();
-    let mut failures: Vec<(usize, Failure)> = todo
-        .par_iter()
-        .filter_map(|c| {
-            let (error, wall) = run_one(c, out, base.as_deref());
-            let k = done.fetch_add(1, Ordering::SeqCst) + 1;
-            on_event(&Event::Done {
-                case: c,
-                error: error.as_deref(),
-                wall_time_s: wall,
-                done: k,
-                to_run,
-            });
-            error.map(|message| {
-                (
-                    c.index,
-                    Failure {
-                        id: c.id.clone(),
-                        name: c.name.clone(),
-                        message,
-                    },
-                )
-            })
-        })
-        .collect();
+    // The cases compute on rayon's pool; their files are written by one
+    // plain thread as each case finishes. Polars writes through its own
+    // pool, and a rayon worker that waits on another pool steals more cases
+    // meanwhile: written from the workers, a case's file would wait until
+    // every case stacked above it had finished, and a killed sweep would
+    // lose all of them.
+    let (tx, rx) = std::sync::mpsc::channel::<(usize, Result<CaseOutput, String>, f64)>();
+    let mut failures: Vec<(usize, Failure)> = std::thread::scope(|scope| {
+        let todo = &todo;
+        let writer = scope.spawn(move || {
+            let mut failures = Vec::new();
+            for (k, (i, output, wall)) in rx.into_iter().enumerate() {
+                let c: &PlannedCase = todo[i];
+                let error = write_one(c, out, &output, wall);
+                drop(output);
+                on_event(&Event::Done {
+                    case: c,
+                    error: error.as_deref(),
+                    wall_time_s: wall,
+                    done: k + 1,
+                    to_run,
+                });
+                if let Some(message) = error {
+                    failures.push((
+                        c.index,
+                        Failure {
+                            id: c.id.clone(),
+                            name: c.name.clone(),
+                            message,
+                        },
+                    ));
+                }
+            }
+            failures
+        });
+        todo.par_iter().enumerate().for_each_with(tx, |tx, (i, c)| {
+            let (output, wall) = compute_one(c, base.as_deref());
+            // The writer only stops when every sender is gone.
+            tx.send((i, output, wall)).expect("the writer thread runs");
+        });
+        writer.join().expect("the writer thread does not panic")
+    });
     failures.sort_by_key(|f| f.0);
     Ok(SweepSummary {
         total: plan.cases.len(),

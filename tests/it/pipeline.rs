@@ -730,6 +730,86 @@ fn uk_cant_deficiency_mm(kmh: f64, radius_m: f64, cant_mm: f64) -> f64 {
     11.82 * kmh * kmh / radius_m - cant_mm
 }
 
+#[test]
+fn a_curved_site_runs_the_full_vehicle_through_its_curve() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = "site: curved-site\nline_speed: 60 mph\nvehicle: class91\nballast_stiffness: 60 kN/mm\nlayout: VSSV\n\
+                case: {sleepers: 40, outputs: {histories: false}}\n";
+    // A curve needs its cant; tangent track takes none; radius and cant are
+    // the site's own, not `case:` fields.
+    for (extra, field) in [
+        ("radius: 550 m\n", "field `cant`"),
+        ("cant: 150 mm\n", "field `cant`"),
+        (
+            "radius: 550 m\ncant: 150 mm\ncase: {radius: 800 m}\n",
+            "field `case.radius`",
+        ),
+    ] {
+        let p = tmp.path().join("bad-site.yaml");
+        let text = match extra.contains("case:") {
+            true => base.replace("case: {sleepers: 40, outputs: {histories: false}}\n", "") + extra,
+            false => format!("{base}{extra}"),
+        };
+        std::fs::write(&p, text).unwrap();
+        let (code, out, err) = run(voidtrack().arg("assess").arg(&p));
+        assert_eq!(code, 2, "{out}{err}");
+        assert!(err.contains(field), "{field}: {err}");
+    }
+    // 60 mph is the lowest band: one candidate speed, a voided case and its
+    // twin, both full 3D runs through 550 m with 150 mm cant.
+    let p = tmp.path().join("site.yaml");
+    std::fs::write(&p, format!("{base}radius: 550 m\ncant: 150 mm\n")).unwrap();
+    let res = tmp.path().join("results");
+    let (code, out, err) = run(voidtrack()
+        .arg("assess")
+        .arg(&p)
+        .arg("--json")
+        .arg("--out")
+        .arg(&res));
+    assert_eq!(code, 0, "{out}{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["cant_mm"].as_f64().unwrap(), 150.0);
+    let speeds = j["speeds"].as_array().unwrap();
+    assert_eq!(speeds.len(), 1);
+    let s = &speeds[0];
+    let d = s["cant_deficiency_mm"].as_f64().unwrap();
+    let uk = uk_cant_deficiency_mm(s["speed_kmh"].as_f64().unwrap(), 550.0, 150.0);
+    assert!((d - uk).abs() < 1.0, "D {d} mm against the UK form {uk} mm");
+    let m = s["maxima"].as_array().unwrap();
+    let quantity = |q: &str| m.iter().find(|x| x["quantity"] == q);
+    for q in [
+        "derailment_quotient",
+        "lateral_force",
+        "lateral_ballast_force",
+        "rail_lateral_stress",
+        "ballast_force",
+    ] {
+        let x = quantity(q).unwrap_or_else(|| panic!("{q} in {m:?}"));
+        assert!(x["value"].as_f64().unwrap() > 0.0, "{q}: {x}");
+    }
+    // Curving at 50 mm cant deficiency pushes the wheels laterally, far
+    // below flange climbing; the Nadal limit is among the checks.
+    let yq = quantity("derailment_quotient").unwrap()["value"]
+        .as_f64()
+        .unwrap();
+    assert!(yq > 0.05 && yq < 0.6, "Y/Q {yq}");
+    assert!(
+        s["limits"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|l| l["id"] == "nadal" && l["pass"] == true),
+        "{}",
+        s["limits"]
+    );
+    // The readable verdict (from the same results) says it ran the curve
+    // and shows the lateral columns.
+    let (code, out, err) = run(voidtrack().arg("assess").arg(&p).arg("--out").arg(&res));
+    assert_eq!(code, 0, "{out}{err}");
+    assert!(out.contains("550 m curve with 150 mm cant"), "{out}");
+    assert!(out.contains("Y/Q"), "{out}");
+}
+
 fn col_f64(df: &DataFrame, name: &str) -> Vec<Option<f64>> {
     df.column(name)
         .unwrap()

@@ -344,33 +344,50 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
     rows
 }
 
-/// Whether `out` holds a finished, successful result for `id`.
-pub fn finished_ok(out: &Path, id: &str) -> bool {
-    ok_result_build(out, id).is_some_and(|b| b.as_deref() == Some(BUILD))
+/// What a results folder already holds for a case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Prior {
+    /// No successful result (none, unreadable, or an error row).
+    Missing,
+    /// A successful result of this build: a rerun skips the case.
+    Current,
+    /// A successful result of another build, or of one that did not record
+    /// its build: stale, a rerun repeats the case.
+    Stale,
 }
 
-/// Whether case `id` has a result file with `status = ok` that another
-/// build made (or one that did not record its build): a stale result, which
-/// a rerun repeats.
-pub fn stale_ok(out: &Path, id: &str) -> bool {
-    ok_result_build(out, id).is_some_and(|b| b.as_deref() != Some(BUILD))
-}
-
-/// For a result file of case `id` with `status = ok`: the build that made
-/// it (`None` inside when it did not record one); `None` when there is no
-/// such file.
-fn ok_result_build(out: &Path, id: &str) -> Option<Option<String>> {
+/// What `out` holds for case `id` (its result file read once).
+pub fn prior_result(out: &Path, id: &str) -> Prior {
     let p = case_file(out, id);
     if !p.is_file() {
-        return None;
+        return Prior::Missing;
     }
-    let df = read_parquet(&p).ok()?;
+    let Ok(df) = read_parquet(&p) else {
+        return Prior::Missing;
+    };
     let first = |name: &str| -> Option<String> {
         df.column(name)
             .ok()
             .and_then(|c| c.str().ok().and_then(|s| s.get(0).map(str::to_string)))
     };
-    (first("status").as_deref() == Some("ok")).then(|| first("build"))
+    match (first("status").as_deref(), first("build").as_deref()) {
+        (Some("ok"), Some(b)) if b == BUILD => Prior::Current,
+        (Some("ok"), _) => Prior::Stale,
+        _ => Prior::Missing,
+    }
+}
+
+/// Whether `out` holds a finished, successful result for `id` made by this
+/// build.
+pub fn finished_ok(out: &Path, id: &str) -> bool {
+    prior_result(out, id) == Prior::Current
+}
+
+/// Whether case `id` has a successful result that another build made (or
+/// one that did not record its build): a stale result, which a rerun
+/// repeats.
+pub fn stale_ok(out: &Path, id: &str) -> bool {
+    prior_result(out, id) == Prior::Stale
 }
 
 /// The results of one or more folders (shards of one study).

@@ -50,6 +50,7 @@ use crate::config::{ConfigError, parse_yaml};
 use crate::embedded::{self, Kind};
 use crate::reduce::limits::Limits;
 use crate::reduce::{Measure, reduce};
+use crate::solver::case::MAX_CANT;
 use crate::standards::layout::is_pattern;
 use crate::standards::{Context, Layout, Radius, Site as StdSite, Standard};
 use crate::units::{Length, Speed, Stiffness};
@@ -186,7 +187,10 @@ impl Site {
             (Radius::Curve(_), None) => {
                 return Err(err(
                     "cant",
-                    "a curved site needs its cant (for example `cant: 150 mm`, 0 to 200 mm): its cases run the full 3D vehicle through the curve".into(),
+                    format!(
+                        "a curved site needs its cant (for example `cant: 150 mm`, 0 to {:.0} mm): its cases run the full 3D vehicle through the curve",
+                        MAX_CANT.mm()
+                    ),
                 ));
             }
             (Radius::Tangent, Some(c)) if c.0 != 0.0 => {
@@ -198,10 +202,10 @@ impl Site {
                     ),
                 ));
             }
-            (_, Some(c)) if !(0.0..=0.2).contains(&c.0) => {
+            (_, Some(c)) if !(0.0..=MAX_CANT.0).contains(&c.0) => {
                 return Err(err(
                     "cant",
-                    format!("{:.0} mm: allowed 0 to 200 mm", c.mm()),
+                    format!("{:.0} mm: allowed 0 to {:.0} mm", c.mm(), MAX_CANT.mm()),
                 ));
             }
             _ => {}

@@ -20,7 +20,7 @@
 //!   speeds); the union of the N shards is the whole list.
 
 use super::PipelineError;
-use super::results::{case_file, case_frame, finished_ok, stale_ok, write_case_list};
+use super::results::{Prior, case_file, case_frame, prior_result, write_case_list};
 use super::study::{Plan, PlannedCase};
 use crate::solver::case::{CaseOutput, run_case};
 use crate::table::{TableError, write_parquet};
@@ -122,8 +122,6 @@ pub struct SweepSummary {
     pub in_shard: usize,
     /// Finished earlier, skipped.
     pub skipped: usize,
-    /// Of those run now: finished earlier by another build, run again.
-    pub stale: usize,
     /// Run now (ok or failed).
     pub ran: usize,
     /// The failed cases of this run.
@@ -213,13 +211,15 @@ pub fn simulate(
     let cdir = out.join(super::results::CASES_DIR);
     std::fs::create_dir_all(&cdir).map_err(|e| crate::fsio::FileError::new(&cdir, e))?;
     let in_shard: Vec<&PlannedCase> = plan.cases.iter().filter(|c| shard.holds(c.index)).collect();
+    let prior: Vec<Prior> = in_shard.iter().map(|c| prior_result(out, &c.id)).collect();
     let todo: Vec<&PlannedCase> = in_shard
         .iter()
-        .copied()
-        .filter(|c| !finished_ok(out, &c.id))
+        .zip(&prior)
+        .filter(|(_, p)| **p != Prior::Current)
+        .map(|(c, _)| *c)
         .collect();
     let skipped = in_shard.len() - todo.len();
-    let stale = todo.iter().filter(|c| stale_ok(out, &c.id)).count();
+    let stale = prior.iter().filter(|p| **p == Prior::Stale).count();
     on_event(&Event::Start {
         in_shard: in_shard.len(),
         skipped,
@@ -275,7 +275,6 @@ pub fn simulate(
         total: plan.cases.len(),
         in_shard: in_shard.len(),
         skipped,
-        stale,
         ran: to_run,
         failures: failures.into_iter().map(|f| f.1).collect(),
         wall_time_s: t0.elapsed().as_secs_f64(),

@@ -135,6 +135,11 @@ fn default_dt() -> Time {
     Time(DEFAULT_DT)
 }
 
+/// The largest cant a case (or a site) may have: 200 mm, a bound above the
+/// cants in use on standard-gauge lines (EN 13803 allows up to 180 mm on
+/// plain line).
+pub const MAX_CANT: Length = Length(0.2);
+
 /// A case file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -345,7 +350,7 @@ impl CaseFile {
         if let Some(r) = self.radius {
             c.in_range("radius", r.0, 100.0, 1e5, "m");
         }
-        c.in_range("cant", self.cant.0, 0.0, 0.2, "m");
+        c.in_range("cant", self.cant.0, 0.0, MAX_CANT.0, "m");
         if let Some(t) = self.transition {
             c.in_range("transition", t.0, 0.0, 1000.0, "m");
         }

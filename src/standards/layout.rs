@@ -185,12 +185,10 @@ impl Layout {
             let word = origin.trim();
             let letters = !word.is_empty() && word.chars().all(|c| c.is_ascii_alphabetic());
             let message = match parse_pattern(word) {
-                Err(LayoutError::BadLetter { index, letter })
+                Err(bad @ LayoutError::BadLetter { .. })
                     if letters && e.kind() == std::io::ErrorKind::NotFound =>
                 {
-                    format!(
-                        "no such layout file, and not a layout string either: character {index} is `{letter}`; a layout string holds only S (sound) and V (ineffective)"
-                    )
+                    format!("no such layout file, and not a layout string either ({bad})")
                 }
                 _ => format!("cannot read: {e}"),
             };

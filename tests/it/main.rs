@@ -3,8 +3,10 @@
 mod analytic;
 mod cli;
 mod contact;
+mod contracts;
 mod curving;
 mod pipeline;
+mod reference;
 mod solver;
 mod standards;
 mod track;

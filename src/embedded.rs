@@ -143,6 +143,17 @@ pub static BUILT_IN: &[BuiltIn] = &[
     ),
 ];
 
+/// The default track of cases, studies and sites.
+pub const DEFAULT_TRACK: &str = "ballasted-60e1";
+/// The default sleeper standard of studies and sites.
+pub const DEFAULT_STANDARD: &str = "network-rail";
+/// The default engineering limits of studies and sites.
+pub const DEFAULT_LIMITS: &str = "limits";
+/// The built-in wheel profile (and the default of full runs).
+pub const DEFAULT_WHEEL_PROFILE: &str = "s1002";
+/// The built-in rail profile (and the default of full runs).
+pub const DEFAULT_RAIL_PROFILE: &str = "60e1";
+
 /// A resolved input: where it came from and its text.
 #[derive(Clone, Debug)]
 pub struct Source {
@@ -196,4 +207,25 @@ pub fn resolve(kind: Kind, arg: &str) -> Result<Source, ConfigError> {
             }
         ),
     ))
+}
+
+/// Resolves a file argument of an input file in folder `base`: a path
+/// relative to `base` first, then as given (a path or a built-in name).
+pub fn resolve_in(kind: Kind, arg: &str, base: Option<&Path>) -> Result<Source, ConfigError> {
+    if let Some(b) = base {
+        let p = b.join(arg);
+        if p.is_file() {
+            return resolve(kind, &p.display().to_string());
+        }
+    }
+    resolve(kind, arg)
+}
+
+/// A path argument of an input file in folder `base`: relative to `base`
+/// when that file exists, else as given.
+pub fn path_in(arg: &str, base: Option<&Path>) -> std::path::PathBuf {
+    match base {
+        Some(b) if b.join(arg).is_file() => b.join(arg),
+        _ => std::path::PathBuf::from(arg),
+    }
 }

@@ -22,16 +22,16 @@ pub struct HuntingArgs {
     #[arg(long, default_value = "class91")]
     pub vehicle: String,
     /// Track file (for the rail inclination and head height).
-    #[arg(long, default_value = "ballasted-60e1")]
+    #[arg(long, default_value = voidtrack::embedded::DEFAULT_TRACK)]
     pub track: String,
     /// Wheel profile: s1002 or a profile file.
-    #[arg(long, default_value = "s1002")]
+    #[arg(long, default_value = voidtrack::embedded::DEFAULT_WHEEL_PROFILE)]
     pub wheel: String,
     /// Rail profile: 60e1 or a profile file.
-    #[arg(long, default_value = "60e1")]
+    #[arg(long, default_value = voidtrack::embedded::DEFAULT_RAIL_PROFILE)]
     pub rail: String,
     /// Friction coefficient.
-    #[arg(long, default_value_t = 0.3)]
+    #[arg(long, default_value_t = voidtrack::solver::case::DEFAULT_FRICTION)]
     pub friction: f64,
     /// Lowest speed searched.
     #[arg(long, default_value = "60km/h")]

@@ -39,7 +39,7 @@ impl RailChoice {
 #[derive(clap::Args, Debug)]
 pub struct TrackArgs {
     /// Track file (path or built-in name).
-    #[arg(long, default_value = "ballasted-60e1")]
+    #[arg(long, default_value = voidtrack::embedded::DEFAULT_TRACK)]
     pub track: String,
     /// Number of sleepers of the flexible section (default: the track file's).
     #[arg(long)]

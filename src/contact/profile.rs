@@ -389,8 +389,10 @@ pub fn resolve_profile(arg: &str, kind: ProfileKind) -> Result<Profile, ProfileE
         return read_profile(path, kind, &ReadOptions::default());
     }
     match (kind, arg.to_ascii_lowercase().as_str()) {
-        (ProfileKind::Wheel, "s1002") => Ok(super::s1002::profile()),
-        (ProfileKind::Rail, "60e1" | "uic60") => Ok(super::rail60e1::profile()),
+        (ProfileKind::Wheel, crate::embedded::DEFAULT_WHEEL_PROFILE) => Ok(super::s1002::profile()),
+        (ProfileKind::Rail, crate::embedded::DEFAULT_RAIL_PROFILE | "uic60") => {
+            Ok(super::rail60e1::profile())
+        }
         (ProfileKind::Wheel, _) => Err(ProfileError::new(
             arg,
             None,

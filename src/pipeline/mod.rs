@@ -71,7 +71,7 @@ pub fn report_input(
     use crate::report::{ReportInput, ReportLayout, ReportTrack};
     let base = meta.base_dir.as_ref().map(std::path::PathBuf::from);
     let base = base.as_deref();
-    let standard = crate::standards::Standard::load(&study::resolve_in(
+    let standard = crate::standards::Standard::load(&crate::embedded::resolve_in(
         Kind::Standard,
         &meta.standard,
         base,
@@ -92,7 +92,7 @@ pub fn report_input(
             })
         })
         .collect::<Result<Vec<_>, PipelineError>>()?;
-    let track = study::resolve_in(Kind::Track, &meta.track, base)
+    let track = crate::embedded::resolve_in(Kind::Track, &meta.track, base)
         .ok()
         .and_then(|src| crate::track::TrackParams::from_yaml(&src.text, &src.origin).ok())
         .map(|params| ReportTrack {

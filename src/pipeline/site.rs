@@ -104,13 +104,13 @@ fn tangent() -> String {
     "tangent".into()
 }
 fn default_track() -> String {
-    "ballasted-60e1".into()
+    crate::embedded::DEFAULT_TRACK.into()
 }
 fn default_standard() -> String {
-    "network-rail".into()
+    crate::embedded::DEFAULT_STANDARD.into()
 }
 fn default_limits() -> String {
-    "limits".into()
+    crate::embedded::DEFAULT_LIMITS.into()
 }
 
 /// True when YAML `text` is a site file (it has a top-level `site` key).
@@ -247,7 +247,7 @@ impl Site {
     pub fn layout(&self, standard: &Standard) -> Result<Layout, PipelineError> {
         let l = &self.file.layout;
         if is_pattern(l) {
-            let src = super::study::resolve_in(Kind::Track, &self.file.track, self.base())?;
+            let src = crate::embedded::resolve_in(Kind::Track, &self.file.track, self.base())?;
             let spacing = crate::track::TrackParams::from_yaml(&src.text, &src.origin)?
                 .sleeper
                 .spacing;
@@ -462,7 +462,7 @@ pub fn assess(
     on_event: &(dyn Fn(&Event<'_>) + Sync),
 ) -> Result<Assessment, PipelineError> {
     let f = &site.file;
-    let standard = Standard::load(&super::study::resolve_in(
+    let standard = Standard::load(&crate::embedded::resolve_in(
         Kind::Standard,
         &f.standard,
         site.base(),

@@ -52,7 +52,7 @@
 
 use super::PipelineError;
 use crate::config::{ConfigError, parse_yaml};
-use crate::embedded::{self, Kind, Source};
+use crate::embedded::{self, Kind, resolve_in};
 use crate::solver::case::{CaseFile, VoidEnd, VoidSpec};
 use crate::standards::layout::parse_pattern;
 use crate::standards::{
@@ -143,10 +143,10 @@ impl TraceSpec {
 }
 
 fn default_standard() -> String {
-    "network-rail".into()
+    embedded::DEFAULT_STANDARD.into()
 }
 fn default_limits() -> String {
-    "limits".into()
+    embedded::DEFAULT_LIMITS.into()
 }
 fn default_radius() -> String {
     "tangent".into()
@@ -227,21 +227,6 @@ pub fn is_study(text: &str) -> bool {
 /// True when YAML `text` is a mapping with the top-level key `key`.
 pub(crate) fn top_level_key(text: &str, key: &str) -> bool {
     matches!(serde_yaml::from_str::<Value>(text), Ok(Value::Mapping(m)) if m.contains_key(key))
-}
-
-/// Resolves `arg` relative to `base` first, then as a path or built-in name.
-pub(crate) fn resolve_in(
-    kind: Kind,
-    arg: &str,
-    base: Option<&Path>,
-) -> Result<Source, ConfigError> {
-    if let Some(b) = base {
-        let p = b.join(arg);
-        if p.is_file() {
-            return embedded::resolve(kind, &p.display().to_string());
-        }
-    }
-    embedded::resolve(kind, arg)
 }
 
 pub(crate) fn hex(bytes: &[u8]) -> String {
@@ -541,7 +526,7 @@ impl Study {
                         .unwrap_or(t.flexible.elements_per_bay),
                 )
             }
-            None => ("ballasted-60e1".to_string(), 0, 0),
+            None => (embedded::DEFAULT_TRACK.to_string(), 0, 0),
         };
         Ok(Plan {
             meta: StudyMeta {

@@ -98,11 +98,7 @@ impl Limits {
 
     /// Resolves a path or built-in name (`limits`) relative to `base` first.
     pub fn resolve(arg: &str, base: Option<&std::path::Path>) -> Result<Limits, ConfigError> {
-        Limits::load(&crate::pipeline::study::resolve_in(
-            Kind::Limits,
-            arg,
-            base,
-        )?)
+        Limits::load(&crate::embedded::resolve_in(Kind::Limits, arg, base)?)
     }
 
     /// Parses and validates limits text.

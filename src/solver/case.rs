@@ -38,7 +38,7 @@ use super::vehicle_input::{MovingForce, VehicleDynamics, VehicleInput};
 use super::vertical::{Irregularity, RunResult, RunSpec, Simulation, SolverError, TrackRef};
 use crate::config::{Checker, ConfigError, parse_yaml};
 use crate::contact::hertz::{Elastic, hertz_constant_radii};
-use crate::embedded::{self, Kind};
+use crate::embedded::{self, Kind, path_in, resolve_in};
 use crate::frame::Rail;
 use crate::standards::layout::{Layout, is_pattern};
 use crate::table::{TableError, write_parquet};
@@ -46,7 +46,7 @@ use crate::track::{Subsystem, TrackModel, TrackOptions, TrackParams};
 use crate::units::{Force, Length, Speed, Stiffness, Time};
 use crate::vehicle::{Mode, Vehicle};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Which end(s) of a sleeper a void is under.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -124,7 +124,7 @@ fn default_true() -> bool {
     true
 }
 fn default_track() -> String {
-    "ballasted-60e1".into()
+    embedded::DEFAULT_TRACK.into()
 }
 fn default_gap() -> Length {
     Length(0.007)
@@ -260,16 +260,16 @@ fn is_default_friction(f: &f64) -> bool {
     *f == DEFAULT_FRICTION
 }
 fn default_wheel_profile() -> String {
-    "s1002".into()
+    embedded::DEFAULT_WHEEL_PROFILE.into()
 }
 fn is_default_wheel_profile(s: &str) -> bool {
-    s == "s1002"
+    s == embedded::DEFAULT_WHEEL_PROFILE
 }
 fn default_rail_profile() -> String {
-    "60e1".into()
+    embedded::DEFAULT_RAIL_PROFILE.into()
 }
 fn is_default_rail_profile(s: &str) -> bool {
-    s == "60e1"
+    s == embedded::DEFAULT_RAIL_PROFILE
 }
 
 fn default_contact() -> ContactLaw {
@@ -422,24 +422,6 @@ impl CaseFile {
         self.name
             .clone()
             .unwrap_or_else(|| format!("{} at {:.0} km/h", self.vehicle, self.speed.kmh()))
-    }
-}
-
-/// Resolves a file argument relative to `base` first, then as given (or built-in).
-fn resolve_in(kind: Kind, arg: &str, base: Option<&Path>) -> Result<embedded::Source, ConfigError> {
-    if let Some(b) = base {
-        let p = b.join(arg);
-        if p.is_file() {
-            return embedded::resolve(kind, &p.display().to_string());
-        }
-    }
-    embedded::resolve(kind, arg)
-}
-
-fn path_in(arg: &str, base: Option<&Path>) -> PathBuf {
-    match base {
-        Some(b) if b.join(arg).is_file() => b.join(arg),
-        _ => PathBuf::from(arg),
     }
 }
 

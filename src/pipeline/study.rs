@@ -765,7 +765,7 @@ impl Study {
 }
 
 /// The layout name of the nominal twins.
-pub const NOMINAL: &str = crate::reduce::NOMINAL_LAYOUT;
+pub const NOMINAL: &str = crate::schema::NOMINAL_LAYOUT;
 
 enum SectionSource {
     /// An S/V string over the section; each V gets the case's gap.

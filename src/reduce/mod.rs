@@ -60,7 +60,7 @@ pub mod limits;
 
 use crate::table::{TableError, read_parquet, write_csv, write_parquet};
 use polars::prelude::*;
-use serde::{Deserialize, Serialize};
+
 use std::path::Path;
 
 /// A reduction that could not be done.
@@ -86,194 +86,9 @@ fn perr(what: &'static str) -> impl Fn(PolarsError) -> ReduceError {
     }
 }
 
-/// A quantity the pipeline reports, with the unit of its table columns.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Measure {
-    /// Wheel-rail normal force per wheel, kN.
-    WheelRailForce,
-    /// Rail pad force per rail seat (compression), kN.
-    PadForce,
-    /// Vertical ballast force per sleeper end (compression), kN.
-    BallastForce,
-    /// Rail foot tension from vertical bending (σ = M/W at the foot), MPa.
-    RailFootStress,
-    /// Derailment quotient Y/Q per wheel (computed by the full model on curves).
-    DerailmentQuotient,
-    /// Lateral wheel-rail force |Y| per wheel, kN (full model).
-    LateralForce,
-    /// Lateral rail pad force |F| per rail seat, kN (full model).
-    LateralPadForce,
-    /// Lateral ballast force |F| per sleeper end, kN (full model).
-    LateralBallastForce,
-    /// Rail foot-edge stress from lateral bending, MPa (full model).
-    RailLateralStress,
-}
-
-impl Measure {
-    /// The quantities the vertical solver gives, in report order.
-    pub const SIMULATED: [Measure; 4] = [
-        Measure::WheelRailForce,
-        Measure::PadForce,
-        Measure::BallastForce,
-        Measure::RailFootStress,
-    ];
-
-    /// The lateral quantities the full (3D) model adds, in report order.
-    pub const LATERAL: [Measure; 5] = [
-        Measure::DerailmentQuotient,
-        Measure::LateralForce,
-        Measure::LateralPadForce,
-        Measure::LateralBallastForce,
-        Measure::RailLateralStress,
-    ];
-
-    /// All quantities (a limit may name any of them).
-    pub const ALL: [Measure; 9] = [
-        Measure::WheelRailForce,
-        Measure::PadForce,
-        Measure::BallastForce,
-        Measure::RailFootStress,
-        Measure::DerailmentQuotient,
-        Measure::LateralForce,
-        Measure::LateralPadForce,
-        Measure::LateralBallastForce,
-        Measure::RailLateralStress,
-    ];
-
-    /// Whether one value is of a wheel (else of a sleeper end or rail seat).
-    pub fn of_wheel(self) -> bool {
-        matches!(
-            self,
-            Measure::WheelRailForce | Measure::DerailmentQuotient | Measure::LateralForce
-        )
-    }
-
-    /// The name in tables and files (`wheel_rail_force`).
-    pub fn key(self) -> &'static str {
-        match self {
-            Measure::WheelRailForce => "wheel_rail_force",
-            Measure::PadForce => "pad_force",
-            Measure::BallastForce => "ballast_force",
-            Measure::RailFootStress => "rail_foot_stress",
-            Measure::DerailmentQuotient => "derailment_quotient",
-            Measure::LateralForce => "lateral_force",
-            Measure::LateralPadForce => "lateral_pad_force",
-            Measure::LateralBallastForce => "lateral_ballast_force",
-            Measure::RailLateralStress => "rail_lateral_stress",
-        }
-    }
-
-    /// The quantity of a table key.
-    pub fn from_key(key: &str) -> Option<Measure> {
-        Measure::ALL.into_iter().find(|m| m.key() == key)
-    }
-
-    /// The unit of the table values (`kN`, `MPa`, `-`).
-    pub fn unit(self) -> &'static str {
-        match self {
-            Measure::WheelRailForce
-            | Measure::PadForce
-            | Measure::BallastForce
-            | Measure::LateralForce
-            | Measure::LateralPadForce
-            | Measure::LateralBallastForce => "kN",
-            Measure::RailFootStress | Measure::RailLateralStress => "MPa",
-            Measure::DerailmentQuotient => "-",
-        }
-    }
-
-    /// SI per table unit (1e3 for kN).
-    pub fn si_per_unit(self) -> f64 {
-        match self {
-            Measure::WheelRailForce
-            | Measure::PadForce
-            | Measure::BallastForce
-            | Measure::LateralForce
-            | Measure::LateralPadForce
-            | Measure::LateralBallastForce => 1e3,
-            Measure::RailFootStress | Measure::RailLateralStress => 1e6,
-            Measure::DerailmentQuotient => 1.0,
-        }
-    }
-
-    /// The dimension a limit value must have (`None`: a plain number).
-    pub fn dimension(self) -> Option<crate::units::Dimension> {
-        use crate::units::Dimension;
-        match self {
-            Measure::WheelRailForce
-            | Measure::PadForce
-            | Measure::BallastForce
-            | Measure::LateralForce
-            | Measure::LateralPadForce
-            | Measure::LateralBallastForce => Some(Dimension::Force),
-            Measure::RailFootStress | Measure::RailLateralStress => Some(Dimension::Pressure),
-            Measure::DerailmentQuotient => None,
-        }
-    }
-
-    /// Words for reports.
-    pub fn label(self) -> &'static str {
-        match self {
-            Measure::WheelRailForce => "wheel-rail force",
-            Measure::PadForce => "pad force",
-            Measure::BallastForce => "ballast force",
-            Measure::RailFootStress => "rail foot stress",
-            Measure::DerailmentQuotient => "derailment quotient Y/Q",
-            Measure::LateralForce => "lateral wheel-rail force",
-            Measure::LateralPadForce => "lateral pad force",
-            Measure::LateralBallastForce => "lateral ballast force",
-            Measure::RailLateralStress => "rail lateral bending stress",
-        }
-    }
-
-    /// What one value is of.
-    pub fn per(self) -> &'static str {
-        match self {
-            Measure::WheelRailForce => "per wheel",
-            Measure::PadForce => "per rail seat",
-            Measure::BallastForce => "per sleeper end",
-            Measure::RailFootStress => "rail foot, vertical bending",
-            Measure::DerailmentQuotient => "per wheel",
-            Measure::LateralForce => "per wheel",
-            Measure::LateralPadForce => "per rail seat",
-            Measure::LateralBallastForce => "per sleeper end",
-            Measure::RailLateralStress => "rail foot edge, lateral bending",
-        }
-    }
-
-    /// The law the seed gives for the increase against speed, if any.
-    pub fn seed_law(self) -> Option<Law> {
-        match self {
-            Measure::WheelRailForce => Some(Law::Exponential),
-            Measure::PadForce | Measure::BallastForce => Some(Law::Linear),
-            _ => None,
-        }
-    }
-}
-
-/// A trend law of increase against speed.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Law {
-    /// increase = a + b·v.
-    Linear,
-    /// increase = a·exp(b·v).
-    Exponential,
-}
-
-impl Law {
-    /// Its name in tables.
-    pub fn key(self) -> &'static str {
-        match self {
-            Law::Linear => "linear",
-            Law::Exponential => "exponential",
-        }
-    }
-}
-
-/// The layout name of the nominal twins in the tables.
-pub const NOMINAL_LAYOUT: &str = "nominal";
+pub use crate::quantity::Quantity as Measure;
+pub use crate::schema::NOMINAL_LAYOUT;
+pub use crate::seed::Law;
 
 /// The tables of a reduction.
 #[derive(Clone, Debug)]
@@ -770,7 +585,7 @@ fn trends(maxima: &DataFrame) -> Result<DataFrame, ReduceError> {
     };
     let seed = Measure::SIMULATED
         .iter()
-        .filter_map(|m| m.seed_law().map(|l| (m.key(), l.key())))
+        .filter_map(|m| crate::seed::trend_law(*m).map(|l| (m.key(), l.key())))
         .fold(lit(false), |acc, (q, l)| {
             acc.or(col("quantity").eq(lit(q)).and(col("law").eq(lit(l))))
         });

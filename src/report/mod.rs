@@ -1737,7 +1737,9 @@ fn increase_chart(
             ));
         }
         // The seed's law, fitted over all layouts.
-        let Some(law) = m.seed_law() else { continue };
+        let Some(law) = crate::seed::trend_law(m) else {
+            continue;
+        };
         let t = trends
             .clone()
             .lazy()

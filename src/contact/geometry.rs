@@ -100,7 +100,7 @@ impl Default for WheelsetLayout {
     fn default() -> Self {
         WheelsetLayout {
             back_to_back: 1.360,
-            taping_line_offset: super::s1002::TAPING_LINE_FROM_BACK,
+            taping_line_offset: super::profile::s1002::TAPING_LINE_FROM_BACK,
             nominal_radius: 0.46,
         }
     }

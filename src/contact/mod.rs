@@ -73,8 +73,6 @@ pub mod geometry;
 pub mod hertz;
 pub mod kalker;
 pub mod profile;
-pub mod rail60e1;
-pub mod s1002;
 pub mod semi_hertz;
 
 pub use fastsim::{CreepForces, Creepage, FastsimGrid, TangentialPatch};
@@ -84,7 +82,7 @@ pub use geometry::{
     WheelsetTables,
 };
 pub use hertz::{Elastic, HertzPatch, HertzShape};
-pub use profile::{Profile, ProfileCurve, ProfileError, ProfileKind};
+pub use profile::{Profile, ProfileCurve, ProfileError, ProfileKind, rail60e1, s1002};
 
 /// Everything that can go wrong in the contact module that is not a bad
 /// profile file (those are [`ProfileError`]).

@@ -15,11 +15,11 @@
 //!
 //! The profile ends where each side face meets its R3 fillet: below that the
 //! head turns back under itself and no wheel reaches it. The rail is
-//! generated upright, in the pair frame of [`super`] (gauge face at η < 0,
+//! generated upright, in the pair frame of [`crate::contact`] (gauge face at η < 0,
 //! z down); the geometry module inclines it (1 in 40 by default) about the
 //! crown point.
 
-use super::profile::{Profile, ProfileKind, ProfilePoint};
+use super::{Profile, ProfileKind, ProfilePoint};
 use std::f64::consts::PI;
 
 /// Crown radius, m.

@@ -15,12 +15,12 @@
 //!     H −70 ≤ S ≤ −62.764705882     F = 9.519259302 + √(20.5² − (S + 49.5)²)  (flange back, R20.5)
 //! ```
 //!
-//! In the pair frame of [`super`] this is directly η = S, z = F (flange at
+//! In the pair frame of [`crate::contact`] this is directly η = S, z = F (flange at
 //! η < 0, z down toward the rail). The flange height is 28 mm (F at S = −55)
 //! and the taping line lies 70 mm from the back of the flange (S = −70).
 //! Tangent angle and curvature are the exact derivatives of F.
 
-use super::profile::{Profile, ProfileKind, ProfilePoint};
+use super::{Profile, ProfileKind, ProfilePoint};
 
 /// Section B (tread) polynomial: F = Σ B[k] S^k, k = 0…8 (signs included).
 const B: [f64; 9] = [

@@ -615,12 +615,31 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
         c.fail("name", "must not be empty");
     }
     c.positive("ineffective.void_gap", file.ineffective.void_gap.0, "m");
+    check_speed_bands(&mut c, &file.speed_bands);
+    check_curvature_bands(&mut c, &file.curvature_bands);
+    check_curve_coverage(&mut c, &file.curvature_bands);
+    let table = rule_set_table(&mut c, &file);
+    check_every_cell(&mut c, &file, &table);
+    c.finish()?;
+    Ok(Standard {
+        name: file.name,
+        title: file.title,
+        source: file.source,
+        origin: origin.to_string(),
+        ineffective: file.ineffective,
+        speed_bands: file.speed_bands,
+        curvature_bands: file.curvature_bands,
+        table,
+        rule_sets: file.rule_sets,
+    })
+}
 
-    // Speed bands: ascending, not overlapping, unique names and classes.
-    if file.speed_bands.is_empty() {
+/// Speed bands: ascending, not overlapping, unique names and classes.
+fn check_speed_bands(c: &mut Checker, speed_bands: &[SpeedBand]) {
+    if speed_bands.is_empty() {
         c.fail("speed_bands", "at least one speed band is needed");
     }
-    for (i, b) in file.speed_bands.iter().enumerate() {
+    for (i, b) in speed_bands.iter().enumerate() {
         let p = format!("speed_bands[{i}]");
         c.non_negative(&format!("{p}.above"), b.above.0, "m/s");
         if !(b.up_to.0.is_finite() && b.up_to.0 > b.above.0) {
@@ -634,7 +653,7 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
             );
         }
         if i > 0 {
-            let prev = &file.speed_bands[i - 1];
+            let prev = &speed_bands[i - 1];
             if b.above.0 < prev.up_to.0 * (1.0 - EDGE_TOLERANCE) {
                 c.fail(
                     &format!("{p}.above"),
@@ -648,29 +667,31 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
                 );
             }
         }
-        if file.speed_bands[..i].iter().any(|o| o.name == b.name) {
+        if speed_bands[..i].iter().any(|o| o.name == b.name) {
             c.fail(
                 &format!("{p}.name"),
                 format!("duplicate speed band name `{}`", b.name),
             );
         }
-        if let Some(tc) = b.track_class.filter(|tc| {
-            file.speed_bands[..i]
-                .iter()
-                .any(|o| o.track_class == Some(*tc))
-        }) {
+        if let Some(tc) = b
+            .track_class
+            .filter(|tc| speed_bands[..i].iter().any(|o| o.track_class == Some(*tc)))
+        {
             c.fail(
                 &format!("{p}.track_class"),
                 format!("duplicate track class {tc}"),
             );
         }
     }
+}
 
-    // Curvature bands.
-    if file.curvature_bands.is_empty() {
+/// Curvature bands: valid bounds, each a tangent, turnout or curve band,
+/// unique names, one tangent band and at most one turnout band.
+fn check_curvature_bands(c: &mut Checker, curvature_bands: &[CurvatureBand]) {
+    if curvature_bands.is_empty() {
         c.fail("curvature_bands", "at least one curvature band is needed");
     }
-    for (i, b) in file.curvature_bands.iter().enumerate() {
+    for (i, b) in curvature_bands.iter().enumerate() {
         let p = format!("curvature_bands[{i}]");
         if let Some(v) = b.radius_above {
             c.non_negative(&format!("{p}.radius_above"), v.0, "m");
@@ -698,20 +719,19 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
                 "a curvature band needs `tangent: true`, `turnouts: true` or a radius or degree bound",
             );
         }
-        if file.curvature_bands[..i].iter().any(|o| o.name == b.name) {
+        if curvature_bands[..i].iter().any(|o| o.name == b.name) {
             c.fail(
                 &format!("{p}.name"),
                 format!("duplicate curvature band name `{}`", b.name),
             );
         }
     }
-    let tangent: Vec<&str> = file
-        .curvature_bands
+    let tangent: Vec<&str> = curvature_bands
         .iter()
         .filter(|b| b.tangent)
         .map(|b| b.name.as_str())
         .collect();
-    if tangent.len() != 1 && !file.curvature_bands.is_empty() {
+    if tangent.len() != 1 && !curvature_bands.is_empty() {
         c.fail(
             "curvature_bands",
             format!(
@@ -720,16 +740,19 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
             ),
         );
     }
-    if file.curvature_bands.iter().filter(|b| b.turnouts).count() > 1 {
+    if curvature_bands.iter().filter(|b| b.turnouts).count() > 1 {
         c.fail(
             "curvature_bands",
             "at most one band may have `turnouts: true`",
         );
     }
-    // Every radius must fall in exactly one band: probe both sides of every
-    // bound (the only places where membership changes) and the extremes.
+}
+
+/// Every radius must fall in exactly one band: probes both sides of every
+/// bound (the only places where membership changes) and the extremes.
+fn check_curve_coverage(c: &mut Checker, curvature_bands: &[CurvatureBand]) {
     let mut probes = vec![16.0, 1e6];
-    for b in &file.curvature_bands {
+    for b in curvature_bands {
         let bounds = [
             b.radius_above.map(|v| v.0),
             b.radius_up_to.map(|v| v.0),
@@ -743,13 +766,12 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
         }
     }
     for r in probes {
-        let bands: Vec<&str> = file
-            .curvature_bands
+        let bands: Vec<&str> = curvature_bands
             .iter()
             .filter(|b| b.holds_curve(r).unwrap_or(false))
             .map(|b| b.name.as_str())
             .collect();
-        if bands.len() != 1 && !file.curvature_bands.is_empty() {
+        if bands.len() != 1 && !curvature_bands.is_empty() {
             c.fail(
                 "curvature_bands",
                 format!(
@@ -761,8 +783,12 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
             break;
         }
     }
+}
 
-    // Rule sets: known bands, each cell exactly once, valid rules.
+/// Rule sets: known bands, each cell at most once, valid rules; the table
+/// of rule-set indices per (speed band, curvature band), `usize::MAX` where
+/// no set was given.
+fn rule_set_table(c: &mut Checker, file: &StandardFile) -> Vec<Vec<usize>> {
     let ns = file.speed_bands.len();
     let nc = file.curvature_bands.len();
     let mut table = vec![vec![usize::MAX; nc]; ns];
@@ -812,28 +838,13 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
         if set.rules.is_empty() {
             c.fail(&format!("{p}.rules"), "a rule set needs at least one rule");
         }
-        for (j, rule) in set.rules.iter().enumerate() {
-            let rp = format!("{p}.rules[{j}].{}", rule.kind());
-            match rule {
-                Rule::InLength(r) => c.positive(&format!("{rp}.window"), r.window.0, "m"),
-                Rule::Consecutive(_) => {}
-                Rule::Separation(r) => {
-                    if r.min_sound < 1 {
-                        c.fail(
-                            &format!("{rp}.min_sound"),
-                            "must be >= 1 (0 sound sleepers between runs would make them one run)",
-                        );
-                    }
-                }
-                Rule::MinEffective(r) => {
-                    if r.min < 1 {
-                        c.fail(&format!("{rp}.min"), "must be >= 1");
-                    }
-                    c.positive(&format!("{rp}.window"), r.window.0, "m");
-                }
-            }
-        }
+        check_rules(c, &p, &set.rules);
     }
+    table
+}
+
+/// Every (speed band, curvature band) cell needs a rule set.
+fn check_every_cell(c: &mut Checker, file: &StandardFile, table: &[Vec<usize>]) {
     for (s, row) in table.iter().enumerate() {
         for (cb, &k) in row.iter().enumerate() {
             if k == usize::MAX {
@@ -847,18 +858,31 @@ fn validate(file: StandardFile, origin: &str) -> Result<Standard, ConfigError> {
             }
         }
     }
-    c.finish()?;
-    Ok(Standard {
-        name: file.name,
-        title: file.title,
-        source: file.source,
-        origin: origin.to_string(),
-        ineffective: file.ineffective,
-        speed_bands: file.speed_bands,
-        curvature_bands: file.curvature_bands,
-        table,
-        rule_sets: file.rule_sets,
-    })
+}
+
+/// The rules of the rule set at `p`.
+fn check_rules(c: &mut Checker, p: &str, rules: &[Rule]) {
+    for (j, rule) in rules.iter().enumerate() {
+        let rp = format!("{p}.rules[{j}].{}", rule.kind());
+        match rule {
+            Rule::InLength(r) => c.positive(&format!("{rp}.window"), r.window.0, "m"),
+            Rule::Consecutive(_) => {}
+            Rule::Separation(r) => {
+                if r.min_sound < 1 {
+                    c.fail(
+                        &format!("{rp}.min_sound"),
+                        "must be >= 1 (0 sound sleepers between runs would make them one run)",
+                    );
+                }
+            }
+            Rule::MinEffective(r) => {
+                if r.min < 1 {
+                    c.fail(&format!("{rp}.min"), "must be >= 1");
+                }
+                c.positive(&format!("{rp}.window"), r.window.0, "m");
+            }
+        }
+    }
 }
 
 fn names<'a>(it: impl Iterator<Item = &'a str>) -> String {

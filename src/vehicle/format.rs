@@ -220,23 +220,54 @@ fn validate(file: VehicleFile, origin: &str) -> Result<Vehicle, ConfigError> {
     if let Some(v) = file.max_speed {
         c.positive("max_speed", v.0, "m/s");
     }
+    let mut names = PartNames::default();
+    let bodies = validate_bodies(&mut c, &mut names, &file.bodies);
+    let wheelsets = validate_wheelsets(&mut c, &mut names, &file.wheelsets);
+    let elements = place_elements(
+        &mut c,
+        &names.0,
+        &file.bodies,
+        &file.wheelsets,
+        &file.elements,
+    );
+    check_unique_placements(&mut c, &file.elements, &elements);
 
-    let mut names: HashMap<String, Part> = HashMap::new();
-    let mut claim = |c: &mut Checker, path: &str, name: &str, part: Part| {
+    c.finish()?;
+    Ok(Vehicle {
+        name: file.name,
+        description: file.description,
+        origin: origin.to_string(),
+        provenance: file.provenance,
+        max_speed: file.max_speed.map(|v| v.0),
+        bodies,
+        wheelsets,
+        elements,
+    })
+}
+
+/// The names of bodies and wheelsets: non-empty and unique across both.
+#[derive(Default)]
+struct PartNames(HashMap<String, Part>);
+
+impl PartNames {
+    fn claim(&mut self, c: &mut Checker, path: &str, name: &str, part: Part) {
         if name.trim().is_empty() {
             c.fail(path, "must not be empty");
-        } else if names.insert(name.to_string(), part).is_some() {
+        } else if self.0.insert(name.to_string(), part).is_some() {
             c.fail(
                 path,
                 format!("duplicate name `{name}`: bodies and wheelsets need unique names"),
             );
         }
-    };
+    }
+}
 
-    let mut bodies = Vec::with_capacity(file.bodies.len());
-    for (i, b) in file.bodies.iter().enumerate() {
+/// The bodies: positive masses and inertias, valid DOF lists.
+fn validate_bodies(c: &mut Checker, names: &mut PartNames, specs: &[BodySpec]) -> Vec<Body> {
+    let mut bodies = Vec::with_capacity(specs.len());
+    for (i, b) in specs.iter().enumerate() {
         let p = format!("bodies[{i}]");
-        claim(&mut c, &format!("{p}.name"), &b.name, Part::Body(i));
+        names.claim(c, &format!("{p}.name"), &b.name, Part::Body(i));
         c.positive(&format!("{p}.mass"), b.mass.0, "kg");
         c.positive(&format!("{p}.inertia.roll"), b.inertia.roll.0, "kg m^2");
         c.positive(&format!("{p}.inertia.pitch"), b.inertia.pitch.0, "kg m^2");
@@ -269,14 +300,23 @@ fn validate(file: VehicleFile, origin: &str) -> Result<Vehicle, ConfigError> {
             dofs,
         });
     }
+    bodies
+}
 
-    if file.wheelsets.is_empty() {
+/// The wheelsets: at least one, positive masses and inertias, radius and
+/// contact spacing in range.
+fn validate_wheelsets(
+    c: &mut Checker,
+    names: &mut PartNames,
+    specs: &[WheelsetSpec],
+) -> Vec<Wheelset> {
+    if specs.is_empty() {
         c.fail("wheelsets", "a vehicle needs at least one wheelset");
     }
-    let mut wheelsets = Vec::with_capacity(file.wheelsets.len());
-    for (i, w) in file.wheelsets.iter().enumerate() {
+    let mut wheelsets = Vec::with_capacity(specs.len());
+    for (i, w) in specs.iter().enumerate() {
         let p = format!("wheelsets[{i}]");
-        claim(&mut c, &format!("{p}.name"), &w.name, Part::Wheelset(i));
+        names.claim(c, &format!("{p}.name"), &w.name, Part::Wheelset(i));
         c.positive(&format!("{p}.mass"), w.mass.0, "kg");
         c.positive(&format!("{p}.inertia.roll"), w.inertia.roll.0, "kg m^2");
         c.positive(&format!("{p}.inertia.yaw"), w.inertia.yaw.0, "kg m^2");
@@ -306,16 +346,27 @@ fn validate(file: VehicleFile, origin: &str) -> Result<Vehicle, ConfigError> {
             contact_half_spacing: w.contact_half_spacing.0,
         });
     }
+    wheelsets
+}
 
+/// The elements: each definition valid and uniquely named, expanded into
+/// one element per placement (and its mirror image).
+fn place_elements(
+    c: &mut Checker,
+    names: &HashMap<String, Part>,
+    bodies: &[BodySpec],
+    wheelsets: &[WheelsetSpec],
+    specs: &[ElementSpec],
+) -> Vec<Element> {
     let all_names = {
-        let mut v: Vec<&str> = file.bodies.iter().map(|b| b.name.as_str()).collect();
-        v.extend(file.wheelsets.iter().map(|w| w.name.as_str()));
+        let mut v: Vec<&str> = bodies.iter().map(|b| b.name.as_str()).collect();
+        v.extend(wheelsets.iter().map(|w| w.name.as_str()));
         v.join(", ")
     };
 
     let mut elements = Vec::new();
     let mut definitions: HashMap<&str, usize> = HashMap::new();
-    for (j, spec) in file.elements.iter().enumerate() {
+    for (j, spec) in specs.iter().enumerate() {
         let p = format!("elements[{j}]");
         if spec.name.trim().is_empty() {
             c.fail(&format!("{p}.name"), "must not be empty");
@@ -328,7 +379,7 @@ fn validate(file: VehicleFile, origin: &str) -> Result<Vehicle, ConfigError> {
                 ),
             );
         }
-        let Some(kind) = element_kind(&mut c, &p, spec) else {
+        let Some(kind) = element_kind(c, &p, spec) else {
             continue;
         };
         if spec.at.is_empty() {
@@ -345,130 +396,196 @@ fn validate(file: VehicleFile, origin: &str) -> Result<Vehicle, ConfigError> {
         }
         for (k, pl) in spec.at.iter().enumerate() {
             let pp = format!("{p}.at[{k}]");
-            let mut parts = [None, None];
-            for (m, name) in pl.bodies.iter().enumerate() {
-                match names.get(name.as_str()) {
-                    Some(part) => parts[m] = Some(*part),
-                    None => c.fail(
-                        &format!("{pp}.bodies[{m}]"),
-                        format!("unknown body `{name}`; the bodies and wheelsets are: {all_names}"),
-                    ),
-                }
-            }
-            let (Some(first), Some(second)) = (parts[0], parts[1]) else {
+            let Some((first, second)) = placement_parts(c, &pp, pl, names, &all_names) else {
                 continue;
             };
-            if first == second {
-                c.fail(
-                    &format!("{pp}.bodies"),
-                    format!(
-                        "an element connects two different bodies; got `{}` twice",
-                        pl.bodies[0]
-                    ),
-                );
-                continue;
-            }
+            let at = At {
+                pp: &pp,
+                spec,
+                kind,
+                pl,
+                first,
+                second,
+            };
             if spec.kind.rotational() {
-                if pl.point.is_some() || pl.point_second.is_some() {
-                    c.fail(
-                        &format!("{pp}.point"),
-                        "a rotational element acts on the relative rotation of the two bodies: remove `point` and `point_second`",
-                    );
-                }
-                if spec.axis == Axis::Y
-                    && (matches!(first, Part::Wheelset(_)) || matches!(second, Part::Wheelset(_)))
-                {
-                    c.fail(
-                        &format!("{p}.axis"),
-                        "a wheelset has no pitch DOF (its rotation about the axle is its spin): a rotational element about y cannot attach to a wheelset",
-                    );
-                }
-                elements.push(Element {
-                    name: format!("{} ({}/{})", spec.name, pl.bodies[0], pl.bodies[1]),
-                    definition: spec.name.clone(),
-                    kind,
-                    axis: spec.axis,
-                    first,
-                    second,
-                    point_first: Vector3::zeros(),
-                    point_second: Vector3::zeros(),
-                });
-                continue;
-            }
-            let Some(p1) = pl.point.as_ref().map(point) else {
-                c.fail(
-                    &format!("{pp}.point"),
-                    format!(
-                        "a {} needs its attachment point `point: [x, y, z]` (vehicle frame, m) on the first body",
-                        spec.kind.name()
-                    ),
-                );
-                continue;
-            };
-            let p2 = pl.point_second.as_ref().map(point).unwrap_or(p1);
-            // The element acts along the line joining its two points: they may
-            // differ only along the axis, so that a rigid rotation of the
-            // whole vehicle strains it not at all.
-            let a = spec.axis.unit();
-            let offset = (p2 - p1) - a * a.dot(&(p2 - p1));
-            if offset.norm() > 1e-9 {
-                c.fail(
-                    &format!("{pp}.point_second"),
-                    format!(
-                        "an element along {ax} acts along the line joining its two points, so they may differ only in {ax}; \
-                         point is {p1:?} m and point_second {p2:?} m (use one common point, or move point_second along {ax})",
-                        ax = spec.axis.name(),
-                        p1 = [p1.x, p1.y, p1.z],
-                        p2 = [p2.x, p2.y, p2.z],
-                    ),
-                );
-                continue;
-            }
-            let base = format!("{} ({}/{}", spec.name, pl.bodies[0], pl.bodies[1]);
-            let side = |y: f64| if y > 0.0 { "right" } else { "left" };
-            if spec.mirror {
-                let y_ref = if p1.y != 0.0 { p1.y } else { p2.y };
-                if y_ref == 0.0 {
-                    c.fail(
-                        &format!("{pp}.point"),
-                        "`mirror: true` needs a point off the centre line (y ≠ 0); its mirror image would coincide with it",
-                    );
-                    continue;
-                }
-                let flip = |v: Vector3<f64>| Vector3::new(v.x, -v.y, v.z);
-                for (a, b) in [(p1, p2), (flip(p1), flip(p2))] {
-                    let y = if a.y != 0.0 { a.y } else { b.y };
-                    elements.push(Element {
-                        name: format!("{base}, {})", side(y)),
-                        definition: spec.name.clone(),
-                        kind,
-                        axis: spec.axis,
-                        first,
-                        second,
-                        point_first: a,
-                        point_second: b,
-                    });
-                }
+                elements.push(place_rotational(c, &p, &at));
             } else {
-                elements.push(Element {
-                    name: format!("{base})"),
-                    definition: spec.name.clone(),
-                    kind,
-                    axis: spec.axis,
-                    first,
-                    second,
-                    point_first: p1,
-                    point_second: p2,
-                });
+                elements.extend(place_translational(c, &at));
             }
         }
     }
-    // Placements that repeat a pair and points make duplicate names.
+    elements
+}
+
+/// One placement of an element definition, its two parts resolved.
+#[derive(Clone, Copy)]
+struct At<'a> {
+    /// The placement's YAML path (`elements[j].at[k]`).
+    pp: &'a str,
+    spec: &'a ElementSpec,
+    kind: ElementKind,
+    pl: &'a Placement,
+    first: Part,
+    second: Part,
+}
+
+/// The two parts a placement at `pp` connects: both known and different.
+fn placement_parts(
+    c: &mut Checker,
+    pp: &str,
+    pl: &Placement,
+    names: &HashMap<String, Part>,
+    all_names: &str,
+) -> Option<(Part, Part)> {
+    let mut parts = [None, None];
+    for (m, name) in pl.bodies.iter().enumerate() {
+        match names.get(name.as_str()) {
+            Some(part) => parts[m] = Some(*part),
+            None => c.fail(
+                &format!("{pp}.bodies[{m}]"),
+                format!("unknown body `{name}`; the bodies and wheelsets are: {all_names}"),
+            ),
+        }
+    }
+    let (Some(first), Some(second)) = (parts[0], parts[1]) else {
+        return None;
+    };
+    if first == second {
+        c.fail(
+            &format!("{pp}.bodies"),
+            format!(
+                "an element connects two different bodies; got `{}` twice",
+                pl.bodies[0]
+            ),
+        );
+        return None;
+    }
+    Some((first, second))
+}
+
+/// A rotational element: it acts on the relative rotation of its two parts.
+fn place_rotational(c: &mut Checker, p: &str, at: &At) -> Element {
+    let At {
+        pp,
+        spec,
+        kind,
+        pl,
+        first,
+        second,
+    } = *at;
+    if pl.point.is_some() || pl.point_second.is_some() {
+        c.fail(
+            &format!("{pp}.point"),
+            "a rotational element acts on the relative rotation of the two bodies: remove `point` and `point_second`",
+        );
+    }
+    if spec.axis == Axis::Y
+        && (matches!(first, Part::Wheelset(_)) || matches!(second, Part::Wheelset(_)))
+    {
+        c.fail(
+            &format!("{p}.axis"),
+            "a wheelset has no pitch DOF (its rotation about the axle is its spin): a rotational element about y cannot attach to a wheelset",
+        );
+    }
+    Element {
+        name: format!("{} ({}/{})", spec.name, pl.bodies[0], pl.bodies[1]),
+        definition: spec.name.clone(),
+        kind,
+        axis: spec.axis,
+        first,
+        second,
+        point_first: Vector3::zeros(),
+        point_second: Vector3::zeros(),
+    }
+}
+
+/// A translational element: it acts along the line joining its two
+/// points (mirrored to the other side if asked).
+fn place_translational(c: &mut Checker, at: &At) -> Vec<Element> {
+    let At {
+        pp,
+        spec,
+        kind,
+        pl,
+        first,
+        second,
+    } = *at;
+    let mut elements = Vec::new();
+    let Some(p1) = pl.point.as_ref().map(point) else {
+        c.fail(
+            &format!("{pp}.point"),
+            format!(
+                "a {} needs its attachment point `point: [x, y, z]` (vehicle frame, m) on the first body",
+                spec.kind.name()
+            ),
+        );
+        return Vec::new();
+    };
+    let p2 = pl.point_second.as_ref().map(point).unwrap_or(p1);
+    // The element acts along the line joining its two points: they may
+    // differ only along the axis, so that a rigid rotation of the
+    // whole vehicle strains it not at all.
+    let a = spec.axis.unit();
+    let offset = (p2 - p1) - a * a.dot(&(p2 - p1));
+    if offset.norm() > 1e-9 {
+        c.fail(
+            &format!("{pp}.point_second"),
+            format!(
+                "an element along {ax} acts along the line joining its two points, so they may differ only in {ax}; \
+                 point is {p1:?} m and point_second {p2:?} m (use one common point, or move point_second along {ax})",
+                ax = spec.axis.name(),
+                p1 = [p1.x, p1.y, p1.z],
+                p2 = [p2.x, p2.y, p2.z],
+            ),
+        );
+        return Vec::new();
+    }
+    let base = format!("{} ({}/{}", spec.name, pl.bodies[0], pl.bodies[1]);
+    let side = |y: f64| if y > 0.0 { "right" } else { "left" };
+    if spec.mirror {
+        let y_ref = if p1.y != 0.0 { p1.y } else { p2.y };
+        if y_ref == 0.0 {
+            c.fail(
+                &format!("{pp}.point"),
+                "`mirror: true` needs a point off the centre line (y ≠ 0); its mirror image would coincide with it",
+            );
+            return Vec::new();
+        }
+        let flip = |v: Vector3<f64>| Vector3::new(v.x, -v.y, v.z);
+        for (a, b) in [(p1, p2), (flip(p1), flip(p2))] {
+            let y = if a.y != 0.0 { a.y } else { b.y };
+            elements.push(Element {
+                name: format!("{base}, {})", side(y)),
+                definition: spec.name.clone(),
+                kind,
+                axis: spec.axis,
+                first,
+                second,
+                point_first: a,
+                point_second: b,
+            });
+        }
+    } else {
+        elements.push(Element {
+            name: format!("{base})"),
+            definition: spec.name.clone(),
+            kind,
+            axis: spec.axis,
+            first,
+            second,
+            point_first: p1,
+            point_second: p2,
+        });
+    }
+    elements
+}
+
+/// Placements that repeat a pair and points make duplicate names.
+fn check_unique_placements(c: &mut Checker, specs: &[ElementSpec], elements: &[Element]) {
     let mut seen: HashMap<&str, ()> = HashMap::new();
-    for e in &elements {
+    for e in elements {
         if seen.insert(e.name.as_str(), ()).is_some() {
-            let j = file
-                .elements
+            let j = specs
                 .iter()
                 .position(|s| s.name == e.definition)
                 .unwrap_or(0);
@@ -482,18 +599,6 @@ fn validate(file: VehicleFile, origin: &str) -> Result<Vehicle, ConfigError> {
             break;
         }
     }
-
-    c.finish()?;
-    Ok(Vehicle {
-        name: file.name,
-        description: file.description,
-        origin: origin.to_string(),
-        provenance: file.provenance,
-        max_speed: file.max_speed.map(|v| v.0),
-        bodies,
-        wheelsets,
-        elements,
-    })
 }
 
 /// A field that this element type does not take.

@@ -243,8 +243,69 @@ pub(super) fn assemble(v: &Vehicle, mode: Mode) -> Result<VehicleSystem, Vehicle
         mode,
         message,
     };
+    let (mass, gravity_load) = mass_and_gravity(v, &map);
+    let Linear {
+        elastic,
+        damping,
+        mut elements,
+        geometry,
+    } = linear_elements(v, &map, mode);
 
-    // Mass matrix and gravity.
+    // Static equilibrium with the wheelsets held.
+    let held = map.wheelset_indices();
+    let free: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
+    let settlement = statics::settle(&elastic, &gravity_load, &free).map_err(|(dof, lambda)| {
+        model_error(format!(
+            "with the wheelsets held, `{}` is not restrained by any element (stiffness eigenvalue {lambda:.3e}); \
+             add suspension elements that act on it, or leave it out of the body's `dofs`",
+            map.dofs[dof].name
+        ))
+    })?;
+    for e in &mut elements {
+        e.static_force = e.kind.linear_stiffness() * e.project(&settlement);
+    }
+
+    let geometric = geometric_stiffness(&map, &geometry, &elements);
+    let stiffness = &elastic + &geometric;
+    statics::check_stable(&stiffness, &free).map_err(|(dof, lambda)| {
+        model_error(format!(
+            "statically unstable: `{}` has a negative stiffness eigenvalue ({lambda:.3e}) once the gravity \
+             stiffness of the preloaded springs is included; its centre of gravity stands too high above \
+             its springs for their spacing",
+            map.dofs[dof].name
+        ))
+    })?;
+
+    // Reactions at the wheelsets and wheel loads.
+    let reaction = &gravity_load - &elastic * &settlement;
+    let mut static_contact_load = DVector::zeros(n);
+    for &i in &held {
+        static_contact_load[i] = reaction[i];
+    }
+    let (wheelsets, static_wheel_loads) =
+        wheelsets_and_loads(v, &map, &reaction).map_err(model_error)?;
+
+    Ok(VehicleSystem {
+        vehicle: v.name.clone(),
+        mode,
+        n_dof: n,
+        dofs: map.dofs,
+        mass,
+        stiffness,
+        geometric_stiffness: geometric,
+        damping,
+        wheelsets,
+        gravity_load,
+        static_wheel_loads,
+        static_contact_load,
+        static_settlement: settlement,
+        elements,
+    })
+}
+
+/// The (diagonal) mass matrix and the generalised gravity load.
+fn mass_and_gravity(v: &Vehicle, map: &DofMap) -> (DMatrix<f64>, DVector<f64>) {
+    let n = map.dofs.len();
     let mut mass = DMatrix::zeros(n, n);
     let mut gravity_load = DVector::zeros(n);
     for (i, dof) in map.dofs.iter().enumerate() {
@@ -268,12 +329,30 @@ pub(super) fn assemble(v: &Vehicle, mode: Mode) -> Result<VehicleSystem, Vehicle
             gravity_load[i] = m * GRAVITY;
         }
     }
+    (mass, gravity_load)
+}
 
-    // Elements: directions, elastic stiffness and damping.
+/// A translational element's data for the geometric stiffness: its index
+/// in the assembled elements, its two parts, their arms from the parts'
+/// centres of gravity, and its axis.
+type Preloaded = (usize, Part, Part, Vector3<f64>, Vector3<f64>, Axis);
+
+/// The elements acting in `mode`: their directions, the elastic stiffness
+/// and the linear damping, and what the geometric stiffness needs.
+struct Linear {
+    elastic: DMatrix<f64>,
+    damping: DMatrix<f64>,
+    elements: Vec<AssembledElement>,
+    geometry: Vec<Preloaded>,
+}
+
+/// Directions, elastic stiffness and damping of the elements.
+fn linear_elements(v: &Vehicle, map: &DofMap, mode: Mode) -> Linear {
+    let n = map.dofs.len();
     let mut elastic = DMatrix::zeros(n, n);
     let mut damping = DMatrix::zeros(n, n);
     let mut elements = Vec::new();
-    let mut geometry = Vec::new(); // (element index, parts, arms, axis) for the geometric stiffness
+    let mut geometry = Vec::new();
     for el in v.elements.iter().filter(|e| e.active_in(mode)) {
         let (i1, i2) = (map.of(el.first), map.of(el.second));
         let mut d: Vec<(usize, f64)> = if el.kind.is_rotational() {
@@ -315,24 +394,23 @@ pub(super) fn assemble(v: &Vehicle, mode: Mode) -> Result<VehicleSystem, Vehicle
             static_force: 0.0,
         });
     }
-
-    // Static equilibrium with the wheelsets held.
-    let held = map.wheelset_indices();
-    let free: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
-    let settlement = statics::settle(&elastic, &gravity_load, &free).map_err(|(dof, lambda)| {
-        model_error(format!(
-            "with the wheelsets held, `{}` is not restrained by any element (stiffness eigenvalue {lambda:.3e}); \
-             add suspension elements that act on it, or leave it out of the body's `dofs`",
-            map.dofs[dof].name
-        ))
-    })?;
-    for e in &mut elements {
-        e.static_force = e.kind.linear_stiffness() * e.project(&settlement);
+    Linear {
+        elastic,
+        damping,
+        elements,
+        geometry,
     }
+}
 
-    // Geometric stiffness of the preloaded translational springs.
+/// Geometric stiffness of the preloaded translational springs.
+fn geometric_stiffness(
+    map: &DofMap,
+    geometry: &[Preloaded],
+    elements: &[AssembledElement],
+) -> DMatrix<f64> {
+    let n = map.dofs.len();
     let mut geometric = DMatrix::zeros(n, n);
-    for &(k, p1, p2, r1, r2, axis) in &geometry {
+    for &(k, p1, p2, r1, r2, axis) in geometry {
         let force = elements[k].static_force;
         if force == 0.0 {
             continue;
@@ -351,22 +429,16 @@ pub(super) fn assemble(v: &Vehicle, mode: Mode) -> Result<VehicleSystem, Vehicle
             }
         }
     }
-    let stiffness = &elastic + &geometric;
-    statics::check_stable(&stiffness, &free).map_err(|(dof, lambda)| {
-        model_error(format!(
-            "statically unstable: `{}` has a negative stiffness eigenvalue ({lambda:.3e}) once the gravity \
-             stiffness of the preloaded springs is included; its centre of gravity stands too high above \
-             its springs for their spacing",
-            map.dofs[dof].name
-        ))
-    })?;
+    geometric
+}
 
-    // Reactions at the wheelsets and wheel loads.
-    let reaction = &gravity_load - &elastic * &settlement;
-    let mut static_contact_load = DVector::zeros(n);
-    for &i in &held {
-        static_contact_load[i] = reaction[i];
-    }
+/// The wheelsets' DOFs and their static wheel loads `[left, right]` from
+/// the reactions at equilibrium; an error message when a wheel is unloaded.
+fn wheelsets_and_loads(
+    v: &Vehicle,
+    map: &DofMap,
+    reaction: &DVector<f64>,
+) -> Result<(Vec<WheelsetDofs>, Vec<[f64; 2]>), String> {
     let mut wheelsets = Vec::with_capacity(v.wheelsets.len());
     let mut static_wheel_loads = Vec::with_capacity(v.wheelsets.len());
     for (w, ws) in v.wheelsets.iter().enumerate() {
@@ -378,11 +450,11 @@ pub(super) fn assemble(v: &Vehicle, mode: Mode) -> Result<VehicleSystem, Vehicle
         let left = 0.5 * (reaction[z] - reaction[roll] / h);
         for (rail, q) in [(Rail::Left, left), (Rail::Right, right)] {
             if q <= 0.0 {
-                return Err(model_error(format!(
+                return Err(format!(
                     "the {rail} wheel of `{}` carries {q:.0} N at standstill: the vehicle tips over; \
                      check the centres of gravity and the spring spacing",
                     ws.name
-                )));
+                ));
             }
         }
         static_wheel_loads.push([left, right]);
@@ -401,23 +473,7 @@ pub(super) fn assemble(v: &Vehicle, mode: Mode) -> Result<VehicleSystem, Vehicle
             yaw: idx[DofKind::Yaw.index()],
         });
     }
-
-    Ok(VehicleSystem {
-        vehicle: v.name.clone(),
-        mode,
-        n_dof: n,
-        dofs: map.dofs,
-        mass,
-        stiffness,
-        geometric_stiffness: geometric,
-        damping,
-        wheelsets,
-        gravity_load,
-        static_wheel_loads,
-        static_contact_load,
-        static_settlement: settlement,
-        elements,
-    })
+    Ok((wheelsets, static_wheel_loads))
 }
 
 impl VehicleSystem {

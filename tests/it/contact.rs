@@ -1,20 +1,92 @@
 //! Wheel–rail contact: generated profiles against the reference files, the
 //! geometry from files against the geometry from definitions, and the
 //! `voidtrack contact` commands.
+//!
+//! The reference files (the Manchester benchmark's S1002 and UIC60
+//! profiles) are read from the shared data beside the repository
+//! ([`REFERENCE_PROFILES`]), never copied into it. Where they are missing,
+//! the tests that need them print "skipped" and pass on a developer's
+//! machine, and fail under `CI=true` with a message that names the missing
+//! files and the folder searched.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use voidtrack::contact::profile::{Profile, ProfileKind, ReadOptions, read_profile};
 use voidtrack::contact::{rail60e1, s1002};
 
-/// The reference profiles folder, or None (with a message) when absent.
-fn reference_dir() -> Option<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data/profiles");
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: reference profiles not found at {}", dir.display());
-        None
+/// The reference profiles (the Manchester benchmark files), read from the
+/// shared data beside the repository: they are not copied into it.
+const REFERENCE_PROFILES: &str = "../shared/data/profiles";
+
+/// The files of [`REFERENCE_PROFILES`] the tests read.
+const REFERENCE_FILES: [&str; 3] = [
+    "MBench_S1002_v3.prw",
+    "MBench_UIC60_v3.prr",
+    "MBench_UIC60_v3.ban",
+];
+
+/// Whether the tests run under CI (`CI=true`, as CI services set it; `1`
+/// too), where missing reference data is a failure, not a skip.
+fn under_ci() -> bool {
+    std::env::var("CI").is_ok_and(|v| v.eq_ignore_ascii_case("true") || v == "1")
+}
+
+/// `dir` when it holds every one of `files`; otherwise what is missing and
+/// where it was looked for: an error under CI, else None after a
+/// "skipped" message.
+fn locate(dir: &Path, files: &[&str], ci: bool) -> Result<Option<PathBuf>, String> {
+    let missing: Vec<&str> = files
+        .iter()
+        .copied()
+        .filter(|f| !dir.join(f).is_file())
+        .collect();
+    if missing.is_empty() {
+        return Ok(Some(dir.to_path_buf()));
     }
+    let what = format!(
+        "reference profiles missing: {} not found in {} (the shared data beside the repository, {REFERENCE_PROFILES})",
+        missing.join(", "),
+        dir.display()
+    );
+    if ci {
+        Err(format!(
+            "{what}; under CI=true the reference data is required, so this test fails instead of skipping"
+        ))
+    } else {
+        eprintln!("skipped: {what}");
+        Ok(None)
+    }
+}
+
+/// The reference profiles folder; None (with a "skipped" message) when it
+/// is absent, a panic saying what is missing under CI.
+fn reference_dir() -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(REFERENCE_PROFILES);
+    locate(&dir, &REFERENCE_FILES, under_ci()).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Missing reference data skips on a developer's machine and fails under
+/// CI, naming the missing files and the folder searched.
+#[test]
+fn missing_reference_data_fails_under_ci() {
+    let nowhere = tempfile::tempdir().unwrap();
+    let dir = nowhere.path().join("profiles");
+    assert_eq!(locate(&dir, &REFERENCE_FILES, false), Ok(None));
+    let e = locate(&dir, &REFERENCE_FILES, true).unwrap_err();
+    assert!(
+        e.contains("MBench_S1002_v3.prw, MBench_UIC60_v3.prr, MBench_UIC60_v3.ban")
+            && e.contains(&dir.display().to_string())
+            && e.contains("CI=true"),
+        "{e}"
+    );
+    // One file missing is named alone.
+    std::fs::create_dir(&dir).unwrap();
+    for f in &REFERENCE_FILES[..2] {
+        std::fs::write(dir.join(f), "").unwrap();
+    }
+    let e = locate(&dir, &REFERENCE_FILES, true).unwrap_err();
+    assert!(e.contains("missing: MBench_UIC60_v3.ban not found"), "{e}");
+    std::fs::write(dir.join(REFERENCE_FILES[2]), "").unwrap();
+    assert_eq!(locate(&dir, &REFERENCE_FILES, true), Ok(Some(dir.clone())));
 }
 
 /// Largest distance (m) from each point of `reference` within `range` (η) to
@@ -428,29 +500,30 @@ fn cli_geometry() {
         );
     }
     // From the benchmark files (rail already inclined).
-    let Some(refs) = reference_dir() else { return };
-    let out = voidtrack()
-        .args(["contact", "geometry", "--wheel"])
-        .arg(refs.join("MBench_S1002_v3.prw"))
-        .arg("--rail")
-        .arg(refs.join("MBench_UIC60_v3.ban"))
-        .args([
-            "--inclination",
-            "0",
-            "--shift",
-            "-10mm..10mm",
-            "--step",
-            "1mm",
-            "--out",
-        ])
-        .arg(dir.path().join("F.csv"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    if let Some(refs) = reference_dir() {
+        let out = voidtrack()
+            .args(["contact", "geometry", "--wheel"])
+            .arg(refs.join("MBench_S1002_v3.prw"))
+            .arg("--rail")
+            .arg(refs.join("MBench_UIC60_v3.ban"))
+            .args([
+                "--inclination",
+                "0",
+                "--shift",
+                "-10mm..10mm",
+                "--step",
+                "1mm",
+                "--out",
+            ])
+            .arg(dir.path().join("F.csv"))
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
     // A broken file: the error names the file and the line, exit code 2.
     let bad = dir.path().join("bad.csv");
     std::fs::write(&bad, "y,z\n0,0\n1,0.01\n2,zero\n").unwrap();

@@ -274,8 +274,9 @@ impl TorsionBeam {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
 
-    /// 60E1 in vertical bending, one eighth of a 0.65 m bay.
+    /// 60E1 in vertical bending.
     fn rail(length: f64) -> PlanarBeam {
         let e = 210e9;
         let g = e / (2.0 * 1.288);
@@ -293,79 +294,227 @@ mod tests {
         (a - b).abs() <= tol * (a.abs().max(b.abs()).max(1e-300))
     }
 
-    #[test]
-    fn stiffness_is_exact_energy_and_symmetric() {
-        for l in [0.65 / 12.0, 0.65 / 8.0, 0.65] {
-            let b = rail(l);
+    /// A beam of element length `l` and shear parameter `phi` (κGA set from
+    /// it, `Φ = 12 EI / (κGA L²)`), bending stiffness `ei`, mass per length
+    /// `rho_a` and radius of gyration `r` (`ρI = ρA r²`).
+    fn beam_with(l: f64, phi: f64, ei: f64, rho_a: f64, r: f64) -> PlanarBeam {
+        PlanarBeam {
+            ei,
+            kga: 12.0 * ei / (phi * l * l),
+            rho_a,
+            rho_i: rho_a * r * r,
+            length: l,
+        }
+    }
+
+    prop_compose! {
+        /// Elements from 1 cm to 2 m; Φ from 1e-4 (slender, Euler–Bernoulli)
+        /// to 1e3 (shear dominated; a 60E1 rail with 12 elements per bay has
+        /// Φ ≈ 100); EI from 1e4 to 1e8 N·m²; ρA from 1 to 200 kg/m with a
+        /// radius of gyration from 1 to 20 cm.
+        fn any_beam()(
+            l in 0.01f64..2.0,
+            log_phi in -4.0f64..3.0,
+            log_ei in 4.0f64..8.0,
+            rho_a in 1.0f64..200.0,
+            r in 0.01f64..0.2,
+        ) -> PlanarBeam {
+            beam_with(l, 10f64.powf(log_phi), 10f64.powf(log_ei), rho_a, r)
+        }
+    }
+
+    /// Rigid translation `w = 1` as nodal values.
+    fn translation() -> Vector4<f64> {
+        Vector4::new(1.0, 0.0, 1.0, 0.0)
+    }
+
+    /// Rigid rotation `w = x`, `ψ = 1` as nodal values (ψ is a slope).
+    fn rotation(l: f64) -> Vector4<f64> {
+        Vector4::new(0.0, 1.0, l, 1.0)
+    }
+
+    fn dot(n: [f64; 4], u: &Vector4<f64>) -> f64 {
+        Vector4::from(n).dot(u)
+    }
+
+    /// `|Σ n_k u_k − expected|` within `tol` of the sum of the terms' sizes.
+    fn interpolates(n: [f64; 4], u: &Vector4<f64>, expected: f64, tol: f64) -> bool {
+        let scale: f64 = n.iter().zip(u.iter()).map(|(a, b)| (a * b).abs()).sum();
+        (dot(n, u) - expected).abs() <= tol * (scale + expected.abs()).max(1e-300)
+    }
+
+    proptest! {
+        /// Partition of unity: the displacement shape functions of the two
+        /// nodal displacements sum to one and their derivatives to zero; a
+        /// translation carries no section rotation (ψ = 0, ψ' = 0).
+        #[test]
+        fn shape_functions_are_a_partition_of_unity(b in any_beam(), xi in 0.0f64..=1.0) {
+            let t = translation();
+            prop_assert!(interpolates(b.shape_w(xi), &t, 1.0, 1e-13), "{:?}", b.shape_w(xi));
+            prop_assert!(interpolates(b.shape_w_dx(xi), &t, 0.0, 1e-13), "{:?}", b.shape_w_dx(xi));
+            prop_assert!(interpolates(b.shape_psi(xi), &t, 0.0, 1e-13), "{:?}", b.shape_psi(xi));
+            prop_assert!(
+                interpolates(b.shape_psi_dx(xi), &t, 0.0, 1e-13),
+                "{:?}",
+                b.shape_psi_dx(xi)
+            );
+        }
+
+        /// The rigid rotation consistent with the element's kinematics
+        /// (`w = x`, `ψ = w' = 1`, no shear) is interpolated exactly.
+        #[test]
+        fn shape_functions_reproduce_a_rigid_rotation(b in any_beam(), xi in 0.0f64..=1.0) {
+            let r = rotation(b.length);
+            prop_assert!(interpolates(b.shape_w(xi), &r, xi * b.length, 1e-13));
+            prop_assert!(interpolates(b.shape_w_dx(xi), &r, 1.0, 1e-13));
+            prop_assert!(interpolates(b.shape_psi(xi), &r, 1.0, 1e-13));
+            prop_assert!(interpolates(b.shape_psi_dx(xi), &r, 0.0, 1e-13));
+        }
+
+        /// Each shape function is 1 at its own nodal value and 0 at the
+        /// other three.
+        #[test]
+        fn shape_functions_take_their_nodal_values(b in any_beam()) {
+            let unit = |k: usize| {
+                let mut e = [0.0; 4];
+                e[k] = 1.0;
+                e
+            };
+            let near = |n: [f64; 4], e: [f64; 4]| n.iter().zip(e).all(|(a, b)| (a - b).abs() < 1e-12);
+            prop_assert!(near(b.shape_w(0.0), unit(0)), "{:?}", b.shape_w(0.0));
+            prop_assert!(near(b.shape_w(1.0), unit(2)), "{:?}", b.shape_w(1.0));
+            prop_assert!(near(b.shape_psi(0.0), unit(1)), "{:?}", b.shape_psi(0.0));
+            prop_assert!(near(b.shape_psi(1.0), unit(3)), "{:?}", b.shape_psi(1.0));
+        }
+
+        /// The shape functions solve the homogeneous Timoshenko equations:
+        /// the shear strain `w' − ψ` is constant along the element and
+        /// `κGA (w' − ψ) = −EI ψ''` (the variation of U with respect to ψ).
+        #[test]
+        fn shape_functions_solve_timoshenko_equations(b in any_beam(), xi in 0.0f64..=1.0) {
+            for j in 0..4 {
+                let s = |x: f64| b.shape_w_dx(x)[j] - b.shape_psi(x)[j];
+                let size = |x: f64| b.shape_w_dx(x)[j].abs() + b.shape_psi(x)[j].abs();
+                prop_assert!(
+                    (s(xi) - s(0.0)).abs() <= 1e-12 * (size(xi) + size(0.0)),
+                    "shear strain of N{j} varies: {} at 0, {} at {xi}", s(0.0), s(xi)
+                );
+                // ψ is quadratic: ψ'' is the constant slope of ψ'.
+                let psi_dd = (b.shape_psi_dx(1.0)[j] - b.shape_psi_dx(0.0)[j]) / b.length;
+                prop_assert!(
+                    close(b.kga * s(0.0), -b.ei * psi_dd, 1e-9),
+                    "N{j}: κGA γ {} vs −EI ψ'' {}", b.kga * s(0.0), -b.ei * psi_dd
+                );
+            }
+        }
+
+        /// The stiffness matrix is symmetric and equals the strain energy
+        /// of the shape functions (so it is exact); rigid translation and
+        /// rotation carry no strain energy (`K u = 0`).
+        #[test]
+        fn stiffness_is_symmetric_exact_and_free_of_rigid_body_energy(b in any_beam()) {
             let k = b.stiffness();
             let ke = b.stiffness_from_energy();
-            for i in 0..4 {
-                for j in 0..4 {
-                    assert!(close(k[(i, j)], ke[(i, j)], 1e-10), "{l} {i}{j}");
-                    assert!(close(k[(i, j)], k[(j, i)], 1e-14));
-                }
+            let size = k.abs().max();
+            prop_assert!((k - k.transpose()).abs().max() <= 1e-15 * size);
+            prop_assert!((ke - ke.transpose()).abs().max() <= 1e-12 * size);
+            prop_assert!((k - ke).abs().max() <= 1e-9 * size, "K {k} vs energy {ke}");
+            for u in [translation(), rotation(b.length)] {
+                let f = k * u;
+                prop_assert!(f.norm() <= 1e-12 * size * u.norm(), "K u = {f}");
+                prop_assert!((u.transpose() * ke * u)[0].abs() <= 1e-9 * size * u.norm_squared());
             }
+        }
+
+        /// The mass matrix is symmetric and positive definite, and gives the
+        /// exact kinetic energy of the rigid motions: `tᵀMt = ρA L`,
+        /// `tᵀMr = ρA L²/2`, `rᵀMr = ρA L³/3 + ρI L`.
+        #[test]
+        fn mass_is_symmetric_positive_definite_and_exact_for_rigid_motions(b in any_beam()) {
             let m = b.mass();
-            assert!((m - m.transpose()).abs().max() < 1e-14 * m.abs().max());
+            prop_assert!((m - m.transpose()).abs().max() <= 1e-15 * m.abs().max());
+            prop_assert!(m.cholesky().is_some(), "not positive definite: {m}");
+            let (t, r, l) = (translation(), rotation(b.length), b.length);
+            let e = |u: &Vector4<f64>, v: &Vector4<f64>| (u.transpose() * m * v)[0];
+            prop_assert!(close(e(&t, &t), b.rho_a * l, 1e-12));
+            prop_assert!(close(e(&t, &r), b.rho_a * l * l / 2.0, 1e-12));
+            prop_assert!(close(e(&r, &r), b.rho_a * l.powi(3) / 3.0 + b.rho_i * l, 1e-12));
         }
-    }
 
-    #[test]
-    fn rigid_body_modes_carry_no_energy_and_mass_is_conserved() {
-        let b = rail(0.08);
-        let k = b.stiffness();
-        let l = b.length;
-        // Translation and rigid rotation (slope θ: w = θ x, ψ = θ).
-        for u in [
-            Vector4::new(1.0, 0.0, 1.0, 0.0),
-            Vector4::new(0.0, 1.0, l, 1.0),
-        ] {
-            assert!((k * u).norm() < 1e-6 * k.norm(), "{:?}", k * u);
+        /// Consistent loads of a uniform load do the exact work of the load
+        /// on the rigid motions: `Σ f·t = qL`, `Σ f·r = qL²/2`.
+        #[test]
+        fn uniform_load_is_consistent(b in any_beam(), q in -1e5f64..1e5) {
+            let f = Vector4::from(b.uniform_load(q));
+            let l = b.length;
+            prop_assert!((f.dot(&translation()) - q * l).abs() <= 1e-12 * (q * l).abs());
+            prop_assert!((f.dot(&rotation(l)) - q * l * l / 2.0).abs() <= 1e-12 * (q * l * l).abs());
         }
-        // A rigid translation has kinetic energy of the whole element mass.
-        let t = Vector4::new(1.0, 0.0, 1.0, 0.0);
-        assert!(close((t.transpose() * b.mass() * t)[0], b.rho_a * l, 1e-12));
-        // Shape functions are a partition of unity for translation.
-        for xi in [0.0, 0.3, 0.5, 0.9, 1.0] {
-            let n = b.shape_w(xi);
-            assert!(close(n[0] + n[2], 1.0, 1e-14));
-        }
-    }
 
-    #[test]
-    fn shape_functions_solve_timoshenko_equations() {
-        // Constant shear: w' - ψ is constant along the element, and
-        // κGA (w' − ψ) = −EI ψ'' (the homogeneous Timoshenko equations, from
-        // the variation of U with respect to ψ).
-        let b = rail(0.65);
-        for j in 0..4 {
-            let s = |xi: f64| b.shape_w_dx(xi)[j] - b.shape_psi(xi)[j];
-            let s0 = s(0.0);
-            for xi in [0.25, 0.5, 1.0] {
-                assert!((s(xi) - s0).abs() < 1e-12 * (1.0 + s0.abs()));
-            }
-            let psi_dd = (b.shape_psi_dx(1.0)[j] - b.shape_psi_dx(0.0)[j]) / b.length;
-            assert!(close(b.kga * s0, -b.ei * psi_dd, 1e-9), "{j}");
+        /// One element clamped at node 1 with a tip load P: the tip
+        /// deflection is exact, `δ = PL³/3EI + PL/κGA`, and the end moments
+        /// are `M(0) = PL`, `M(L) = 0`.
+        #[test]
+        fn cantilever_is_exact(b in any_beam()) {
+            let k = b.stiffness();
+            let kff = Matrix2::new(k[(2, 2)], k[(2, 3)], k[(3, 2)], k[(3, 3)]);
+            let p = 1.0e5;
+            let u = kff.try_inverse().unwrap() * nalgebra::Vector2::new(p, 0.0);
+            let l = b.length;
+            let exact = p * l.powi(3) / (3.0 * b.ei) + p * l / b.kga;
+            prop_assert!(close(u[0], exact, 1e-9), "{} vs {exact}", u[0]);
+            let (m0, m1) = b.end_moments(&[0.0, 0.0, u[0], u[1]], None);
+            prop_assert!(close(m0, p * l, 1e-9), "{m0}");
+            prop_assert!(m1.abs() <= 1e-9 * p * l, "{m1}");
         }
-        // Nodal values.
-        let n0 = b.shape_w(0.0);
-        let n1 = b.shape_w(1.0);
-        assert_eq!((n0[0], n1[2]), (1.0, 1.0));
-        assert!(n0[1].abs() < 1e-15 && n1[3].abs() < 1e-15);
-        assert!(close(b.shape_psi(0.0)[1], 1.0, 1e-14) && close(b.shape_psi(1.0)[3], 1.0, 1e-14));
-    }
 
-    #[test]
-    fn cantilever_tip_deflection_is_exact() {
-        // One element, clamped at node 1, tip load P: δ = PL³/3EI + PL/κGA.
-        let b = rail(0.65);
-        let k = b.stiffness();
-        let kff = Matrix2::new(k[(2, 2)], k[(2, 3)], k[(3, 2)], k[(3, 3)]);
-        let p = 1.0e5;
-        let u = kff.try_inverse().unwrap() * nalgebra::Vector2::new(p, 0.0);
-        let l = b.length;
-        let exact = p * l.powi(3) / (3.0 * b.ei) + p * l / b.kga;
-        assert!(close(u[0], exact, 1e-12), "{} {}", u[0], exact);
+        /// A simply supported element (w₁ = w₂ = 0, ψ free) under a point
+        /// load anywhere has no moment at its ends once the load inside it
+        /// is accounted for.
+        #[test]
+        fn simply_supported_end_moments_vanish(b in any_beam(), xi_p in 0.0f64..=1.0) {
+            let p = 1.0e5;
+            let k = b.stiffness();
+            let f = Vector4::from(b.shape_w(xi_p)) * p;
+            let krr = Matrix2::new(k[(1, 1)], k[(1, 3)], k[(3, 1)], k[(3, 3)]);
+            let psi = krr.try_inverse().unwrap() * nalgebra::Vector2::new(f[1], f[3]);
+            let (m0, m1) = b.end_moments(&[0.0, psi[0], 0.0, psi[1]], Some((xi_p, p)));
+            let l = b.length;
+            prop_assert!(m0.abs() <= 1e-9 * p * l && m1.abs() <= 1e-9 * p * l, "{m0} {m1}");
+        }
+
+        /// The local compliance of a point load inside the element is zero
+        /// at the nodes, positive inside, the same at ξ and 1 − ξ, and at
+        /// midspan that of a clamped-clamped Timoshenko beam,
+        /// `L³/(192 EI) + L/(4 κGA)` (each half a guided cantilever).
+        #[test]
+        fn local_compliance_is_symmetric_and_exact_at_midspan(b in any_beam(), xi in 0.01f64..0.99) {
+            let l = b.length;
+            prop_assert_eq!(b.local_compliance(0.0), 0.0);
+            prop_assert_eq!(b.local_compliance(1.0), 0.0);
+            let c = b.local_compliance(xi);
+            prop_assert!(c > 0.0, "{c}");
+            prop_assert!(close(c, b.local_compliance(1.0 - xi), 1e-9));
+            let exact = l.powi(3) / (192.0 * b.ei) + l / (4.0 * b.kga);
+            prop_assert!(close(b.local_compliance(0.5), exact, 1e-9));
+        }
+
+        /// The torsion element: symmetric, a rigid roll carries no energy,
+        /// the mass is positive definite and sums to the element's roll inertia.
+        #[test]
+        fn torsion_element_invariants(
+            gj in 1e3f64..1e7,
+            rho_ip in 0.01f64..10.0,
+            length in 0.01f64..2.0,
+        ) {
+            let t = TorsionBeam { gj, rho_ip, length };
+            let k = t.stiffness();
+            prop_assert!(k == k.transpose());
+            prop_assert!((k * nalgebra::Vector2::new(1.0, 1.0)).norm() <= 1e-15 * k.abs().max());
+            let m = t.mass();
+            prop_assert!(m == m.transpose() && m.cholesky().is_some());
+            prop_assert!(close(m.sum(), rho_ip * length, 1e-14));
+        }
     }
 
     #[test]
@@ -393,49 +542,5 @@ mod tests {
         // Dominated by shear for a short element: ξ(1-ξ)L/κGA.
         let shear = 0.3 * 0.7 * l / b.kga;
         assert!(close(b.local_compliance(0.3), shear, 0.02));
-    }
-
-    #[test]
-    fn end_moments_of_a_simply_supported_element() {
-        // A simply supported span under a midspan load: the moment at the
-        // ends is zero and the moment at midspan is PL/4 (from statics).
-        let b = rail(0.65);
-        let l = b.length;
-        let p = 1.0e5;
-        // Solve with w1 = w2 = 0, ψ1, ψ2 free under the consistent load.
-        let k = b.stiffness();
-        let f = Vector4::from(b.shape_w(0.5)) * p;
-        let krr = Matrix2::new(k[(1, 1)], k[(1, 3)], k[(3, 1)], k[(3, 3)]);
-        let psi = krr.try_inverse().unwrap() * nalgebra::Vector2::new(f[1], f[3]);
-        let u = [0.0, psi[0], 0.0, psi[1]];
-        let (m0, m1) = b.end_moments(&u, Some((0.5, p)));
-        assert!(
-            m0.abs() < 1e-6 * p * l && m1.abs() < 1e-6 * p * l,
-            "{m0} {m1}"
-        );
-        // Half of the element (0..L/2) clamped on the left at midspan: the
-        // left-half element with the nodal values of the exact solution.
-        // Instead check a cantilever: clamped at 1, tip load P at node 2:
-        // M(0) = -P L (hogging, ψ' > 0 near the clamp for w downward... the
-        // sign convention M = EI ψ').
-        let kff = Matrix2::new(k[(2, 2)], k[(2, 3)], k[(3, 2)], k[(3, 3)]);
-        let t = kff.try_inverse().unwrap() * nalgebra::Vector2::new(p, 0.0);
-        let (m0, m1) = b.end_moments(&[0.0, 0.0, t[0], t[1]], None);
-        // w = P x²(3L - x)/(6EI) (+shear): ψ' = w'' = P (L - x)/EI > 0 at the clamp.
-        assert!(close(m0, p * l, 1e-10), "{m0}");
-        assert!(m1.abs() < 1e-6 * p * l);
-    }
-
-    #[test]
-    fn torsion_element() {
-        let t = TorsionBeam {
-            gj: 81e9 * 175e-8,
-            rho_ip: 0.28,
-            length: 0.08,
-        };
-        let k = t.stiffness();
-        assert!((k * nalgebra::Vector2::new(1.0, 1.0)).norm() < 1e-9);
-        let m = t.mass();
-        assert!(close(m.sum(), t.rho_ip * t.length, 1e-14));
     }
 }

@@ -1,5 +1,17 @@
 //! Wheel–rail contact: profiles, contact geometry tables, Hertz, Kalker's
-//! coefficients, FASTSIM (seed §4, MODEL.md "Wheel–rail contact").
+//! coefficients, FASTSIM (seed §4).
+//!
+//! What the solvers take from here: the vertical solver one Hertz contact
+//! per wheel, `N = C_H δ^1.5` with `C_H` from the rolling radius and the
+//! rail's crown radius ([`hertz`]; ≈ 9.6e10 N/m^1.5 for a 0.5 m wheel on
+//! a 300 mm crown), loss of contact allowed. The full 3D solver the
+//! geometry of real profiles (S1002 or a file on 60E1, inclined 1 in 40),
+//! computed once into tables over each wheel's lateral shift and roll with
+//! a tread and a flange candidate (two-point contact), a Hertz normal force
+//! per patch, creepages from the wheelset kinematics, and FASTSIM with
+//! Kalker's coefficients for the tangential forces. The semi-Hertzian
+//! Kik–Piotrowski patch ([`semi_hertz`]) checks Hertz where the contact is
+//! not elliptic; the solvers use Hertz.
 //!
 //! The module is self-contained (it knows nothing of the track or vehicle
 //! modules) and is built for the curving solver's time-step loop:

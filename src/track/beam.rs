@@ -36,7 +36,10 @@
 //! that extra flexibility exactly (the element split at the load point,
 //! clamped at its nodes); the wheel-rail coupling adds it in series with the
 //! contact spring so that a wheel does not see a fake stiffness ripple at the
-//! element-passing frequency (MODEL.md, pitfalls).
+//! element-passing frequency. No interpolation between the nodes can place
+//! the slope jump under the load: without this compliance the contact force
+//! ripples at v/(element length), by about ±2 % at 32 elements per bay, and
+//! falls only as 1/(elements per bay) with refinement.
 //!
 //! # Torsion element
 //!

@@ -36,13 +36,13 @@ enum Command {
     /// Wheel–rail contact: geometry tables from profiles, Hertz, creep forces
     Contact(cli::contact::ContactArgs),
     /// Reduce a study's results (one or more shard folders) to tables: maxima, increases, distribution, trends
-    Reduce(cli::pipeline::ReduceArgs),
+    Reduce(cli::study::ReduceArgs),
     /// Write a study's report (HTML, Markdown, SVG figures, pass/fail tables) from its tables
-    Report(cli::pipeline::ReportArgs),
+    Report(cli::study::ReportArgs),
     /// Run a study end to end: plan, simulate, reduce, report (default: the built-in quick study)
-    Run(cli::pipeline::RunArgs),
+    Run(cli::study::RunArgs),
     /// Assess an inspected site: compliance, simulated increases, recommended speed (exit 0 fine, 1 restrict)
-    Assess(cli::pipeline::AssessArgs),
+    Assess(cli::study::AssessArgs),
 }
 
 fn main() -> ExitCode {
@@ -56,10 +56,10 @@ fn main() -> ExitCode {
         Command::Check(a) => cli::standards::check(a),
         Command::Layouts(a) => cli::standards::layouts(a),
         Command::Contact(a) => cli::contact::run(a),
-        Command::Reduce(a) => cli::pipeline::run_reduce(a),
-        Command::Report(a) => cli::pipeline::run_report(a),
-        Command::Run(a) => cli::pipeline::run(a),
-        Command::Assess(a) => cli::pipeline::run_assess(a),
+        Command::Reduce(a) => cli::study::run_reduce(a),
+        Command::Report(a) => cli::study::run_report(a),
+        Command::Run(a) => cli::study::run(a),
+        Command::Assess(a) => cli::study::run_assess(a),
     };
     match outcome {
         Ok(v) => v.exit_code(),

@@ -3,9 +3,9 @@
 pub mod contact;
 pub mod files;
 pub mod hunting;
-pub mod pipeline;
 pub mod simulate;
 pub mod standards;
+pub mod study;
 pub mod track;
 
 use std::process::ExitCode;

@@ -1,5 +1,5 @@
 //! `voidtrack simulate`: one case from a case file or from flags, or a
-//! study's sweep (see `cli::pipeline`).
+//! study's sweep (see `cli::study`).
 
 use super::Verdict;
 use super::track::VoidArg;
@@ -99,8 +99,8 @@ pub struct SimulateArgs {
 /// Runs `voidtrack simulate` for one case.
 pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
     // A study file (it has a top-level `study:` key) runs the sweep.
-    if let Some(study) = super::pipeline::study_argument(args.file.as_deref())? {
-        return super::pipeline::simulate_study(study, &args);
+    if let Some(study) = super::study::study_argument(args.file.as_deref())? {
+        return super::study::simulate_study(study, &args);
     }
     if args.shard.is_some() {
         bail!("--shard splits a study's case list; give a study file");

@@ -1,8 +1,32 @@
 //! Command handlers: one file per command family, glue only.
+//!
+//! Each file depends on this one, on [`progress`] and on the library, never
+//! on another command's file.
+
+/// `println!` that ignores a closed stdout (`voidtrack reduce DIR | head`).
+macro_rules! say {
+    () => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout());
+    }};
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// `print!` that ignores a closed stdout.
+macro_rules! say_no_nl {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
 
 pub mod contact;
 pub mod files;
 pub mod hunting;
+pub mod progress;
 pub mod simulate;
 pub mod standards;
 pub mod study;
@@ -12,7 +36,6 @@ use std::process::ExitCode;
 
 /// The outcome of a command that ran to the end.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(dead_code)]
 pub enum Verdict {
     /// Ok / compliant: exit code 0.
     Pass,
@@ -30,7 +53,6 @@ impl Verdict {
     }
 
     /// Pass when `ok`.
-    #[allow(dead_code)]
     pub fn from_ok(ok: bool) -> Self {
         if ok { Verdict::Pass } else { Verdict::Fail }
     }

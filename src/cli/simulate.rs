@@ -1,11 +1,14 @@
 //! `voidtrack simulate`: one case from a case file or from flags, or a
-//! study's sweep (see `cli::study`).
+//! study's sweep (`simulate STUDY.yaml --out DIR [--shard K/N]`).
 
 use super::Verdict;
+use super::progress::{plan, print_sweep, sweep};
 use super::track::VoidArg;
 use anyhow::{Context, bail};
 use std::path::PathBuf;
 use voidtrack::frame::Rail;
+use voidtrack::pipeline::study::Study;
+use voidtrack::pipeline::sweep::Shard;
 use voidtrack::solver::case::{CaseFile, SimMode, TrackModelKind, VoidEnd, VoidSpec, run_case};
 use voidtrack::solver::contact_law::ContactLaw;
 use voidtrack::solver::curve::CurveDirection;
@@ -93,14 +96,144 @@ pub struct SimulateArgs {
     pub out: PathBuf,
     /// Run only the K-th of N slices of a study's case list, e.g. 2/8 (a study file only)
     #[arg(long)]
-    pub shard: Option<voidtrack::pipeline::sweep::Shard>,
+    pub shard: Option<Shard>,
+}
+
+impl SimulateArgs {
+    /// The flags given that set one case's inputs: a study sets them in
+    /// its `case:` and `matrix:`, so they are refused with one.
+    pub fn single_case_flags(&self) -> Vec<&'static str> {
+        let flags = [
+            ("--vehicle", self.vehicle.is_some()),
+            ("--track", self.track.is_some()),
+            ("--speed", self.speed.is_some()),
+            ("--ballast-stiffness", self.ballast_stiffness.is_some()),
+            ("--layout", self.layout.is_some()),
+            ("--void", !self.voids.is_empty()),
+            ("--gap", self.gap.is_some()),
+            ("--sleepers", self.sleepers.is_some()),
+            ("--elements-per-bay", self.elements_per_bay.is_some()),
+            ("--dt", self.dt.is_some()),
+            ("--contact", self.contact.is_some()),
+            ("--track-model", self.track_model.is_some()),
+            ("--irregularity", self.irregularity.is_some()),
+            ("--no-histories", self.no_histories),
+        ];
+        flags.iter().filter(|f| f.1).map(|f| f.0).collect()
+    }
+
+    /// Sets the fields of `case` that flags give (the flags override the
+    /// case file; `--void` adds to its voids).
+    pub fn apply_to(&self, case: &mut CaseFile) {
+        if let Some(v) = &self.vehicle {
+            case.vehicle = v.clone();
+        }
+        if let Some(t) = &self.track {
+            case.track = t.clone();
+        }
+        if let Some(s) = self.speed {
+            case.speed = s;
+        }
+        if let Some(k) = self.ballast_stiffness {
+            case.ballast_stiffness = Some(k);
+        }
+        if let Some(l) = &self.layout {
+            case.layout = Some(l.clone());
+        }
+        for v in &self.voids {
+            let end = match v.ends.as_slice() {
+                [Rail::Left] => VoidEnd::Left,
+                [Rail::Right] => VoidEnd::Right,
+                _ => VoidEnd::Both,
+            };
+            case.voids.push(VoidSpec {
+                sleeper: v.sleeper,
+                gap: Length(v.gap),
+                end,
+            });
+        }
+        if let Some(g) = self.gap {
+            case.gap = g;
+        }
+        if let Some(n) = self.sleepers {
+            case.sleepers = Some(n);
+        }
+        if let Some(e) = self.elements_per_bay {
+            case.elements_per_bay = Some(e);
+        }
+        if let Some(dt) = self.dt {
+            case.dt = dt;
+        }
+        if let Some(c) = self.contact {
+            case.contact = c;
+        }
+        if let Some(t) = self.track_model {
+            case.track_model = t;
+        }
+        if let Some(i) = &self.irregularity {
+            case.irregularity = Some(i.clone());
+        }
+        if self.no_histories {
+            case.outputs.histories = false;
+        }
+        if let Some(m) = self.mode {
+            case.mode = Some(m);
+        }
+        if let Some(r) = self.radius {
+            case.radius = Some(r);
+        }
+        if let Some(c) = self.cant {
+            case.cant = c;
+        }
+        if let Some(t) = self.transition {
+            case.transition = Some(t);
+        }
+        if let Some(d) = self.curve_direction {
+            case.curve_direction = d;
+        }
+        if let Some(f) = self.friction {
+            case.friction = f;
+        }
+        if let Some(w) = &self.wheel_profile {
+            case.wheel_profile = w.clone();
+        }
+        if let Some(r) = &self.rail_profile {
+            case.rail_profile = r.clone();
+        }
+        if let Some(l) = &self.lateral_irregularity {
+            case.lateral_irregularity = Some(l.clone());
+        }
+        if let Some(l) = self.lead_in {
+            case.lead_in = Some(l);
+        }
+    }
+}
+
+/// `voidtrack simulate STUDY.yaml --out DIR [--shard K/N]`.
+fn simulate_study(study: Study, args: &SimulateArgs) -> anyhow::Result<Verdict> {
+    let given = args.single_case_flags();
+    if !given.is_empty() {
+        bail!(
+            "{} set one case's inputs; a study sets them in its `case:` and `matrix:` ({})",
+            given.join(", "),
+            study.origin
+        );
+    }
+    let shard = args.shard.unwrap_or(Shard::ALL);
+    let plan = plan(&study)?;
+    say!("  shard {shard}");
+    let s = sweep(&plan, &args.out, shard)?;
+    print_sweep(&s, &args.out);
+    Ok(Verdict::from_ok(s.all_ok()))
 }
 
 /// Runs `voidtrack simulate` for one case.
 pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
     // A study file (it has a top-level `study:` key) runs the sweep.
-    if let Some(study) = super::study::study_argument(args.file.as_deref())? {
-        return super::study::simulate_study(study, &args);
+    if let Some(path) = &args.file
+        && let Some(study) = Study::from_argument(path)?
+    {
+        return simulate_study(study, &args);
     }
     if args.shard.is_some() {
         bail!("--shard splits a study's case list; give a study file");
@@ -122,87 +255,7 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
         }
     };
     // Flags override the file.
-    if let Some(v) = &args.vehicle {
-        case.vehicle = v.clone();
-    }
-    if let Some(t) = &args.track {
-        case.track = t.clone();
-    }
-    if let Some(s) = args.speed {
-        case.speed = s;
-    }
-    if let Some(k) = args.ballast_stiffness {
-        case.ballast_stiffness = Some(k);
-    }
-    if let Some(l) = &args.layout {
-        case.layout = Some(l.clone());
-    }
-    for v in &args.voids {
-        let end = match v.ends.as_slice() {
-            [Rail::Left] => VoidEnd::Left,
-            [Rail::Right] => VoidEnd::Right,
-            _ => VoidEnd::Both,
-        };
-        case.voids.push(VoidSpec {
-            sleeper: v.sleeper,
-            gap: Length(v.gap),
-            end,
-        });
-    }
-    if let Some(g) = args.gap {
-        case.gap = g;
-    }
-    if let Some(n) = args.sleepers {
-        case.sleepers = Some(n);
-    }
-    if let Some(e) = args.elements_per_bay {
-        case.elements_per_bay = Some(e);
-    }
-    if let Some(dt) = args.dt {
-        case.dt = dt;
-    }
-    if let Some(c) = args.contact {
-        case.contact = c;
-    }
-    if let Some(t) = args.track_model {
-        case.track_model = t;
-    }
-    if let Some(i) = &args.irregularity {
-        case.irregularity = Some(i.clone());
-    }
-    if args.no_histories {
-        case.outputs.histories = false;
-    }
-    if let Some(m) = args.mode {
-        case.mode = Some(m);
-    }
-    if let Some(r) = args.radius {
-        case.radius = Some(r);
-    }
-    if let Some(c) = args.cant {
-        case.cant = c;
-    }
-    if let Some(t) = args.transition {
-        case.transition = Some(t);
-    }
-    if let Some(d) = args.curve_direction {
-        case.curve_direction = d;
-    }
-    if let Some(f) = args.friction {
-        case.friction = f;
-    }
-    if let Some(w) = &args.wheel_profile {
-        case.wheel_profile = w.clone();
-    }
-    if let Some(r) = &args.rail_profile {
-        case.rail_profile = r.clone();
-    }
-    if let Some(l) = &args.lateral_irregularity {
-        case.lateral_irregularity = Some(l.clone());
-    }
-    if let Some(l) = args.lead_in {
-        case.lead_in = Some(l);
-    }
+    args.apply_to(&mut case);
     case.validate("simulate")?;
     let out = run_case(&case, base.as_deref())?;
     out.write(&args.out, case.outputs.histories)?;

@@ -244,6 +244,29 @@ impl Study {
         Study::parse(&src.text, &src.origin, base_dir)
     }
 
+    /// The study a command's file argument names, when it names one: a
+    /// file with a top-level `study` key ([`is_study`]), or the name of a
+    /// built-in study. `None` for anything else: a case file, a path that
+    /// is neither a file nor a built-in name, and a file that cannot be read
+    /// (the caller reads it as a case file and says why it cannot).
+    pub fn from_argument(path: &Path) -> Result<Option<Study>, ConfigError> {
+        if path.is_file() {
+            let Ok(text) = std::fs::read_to_string(path) else {
+                return Ok(None);
+            };
+            if !is_study(&text) {
+                return Ok(None);
+            }
+            let base = path.parent().map(Path::to_path_buf);
+            return Study::parse(&text, &path.display().to_string(), base).map(Some);
+        }
+        let arg = path.display().to_string();
+        if embedded::built_in(Kind::Study, &arg).is_some() {
+            return Study::resolve(&arg).map(Some);
+        }
+        Ok(None)
+    }
+
     /// Parses and validates a study's text.
     pub fn parse(
         text: &str,

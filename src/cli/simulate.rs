@@ -2,11 +2,12 @@
 //! study's sweep (`simulate STUDY.yaml --out DIR [--shard K/N]`).
 
 use super::Verdict;
-use super::progress::{plan, print_sweep, sweep};
+use super::progress::Progress;
 use super::track::VoidArg;
 use anyhow::{Context, bail};
 use std::path::PathBuf;
 use voidtrack::frame::Rail;
+use voidtrack::pipeline::stages::{self, Stage};
 use voidtrack::pipeline::study::Study;
 use voidtrack::pipeline::sweep::Shard;
 use voidtrack::solver::case::{CaseFile, SimMode, TrackModelKind, VoidEnd, VoidSpec, run_case};
@@ -220,10 +221,13 @@ fn simulate_study(study: Study, args: &SimulateArgs) -> anyhow::Result<Verdict> 
         );
     }
     let shard = args.shard.unwrap_or(Shard::ALL);
-    let plan = plan(&study)?;
-    say!("  shard {shard}");
-    let s = sweep(&plan, &args.out, shard)?;
-    print_sweep(&s, &args.out);
+    let progress = Progress::bar();
+    let (_, s) = stages::simulate_study(&study, &args.out, shard, &|e| {
+        progress.stage(e);
+        if let Stage::Planned { .. } = e {
+            say!("  shard {shard}");
+        }
+    })?;
     Ok(Verdict::from_ok(s.all_ok()))
 }
 

@@ -1,11 +1,12 @@
-//! The pipeline: from a study file to per-case result files (stages 1 and
-//! 2 of `../shared/design/ARCHITECTURE.md`), and the site assessment.
+//! The pipeline: a study file through its four stages, and the site
+//! assessment.
 //!
 //! ```text
-//! study.yaml ──► plan (layouts × run matrix × nominal twins, stable ids)
+//! study.yaml ──► plan (layouts × run matrix × nominal twins, stable ids)       stage 1
 //!            ──► OUT/study.json, OUT/cases.parquet|csv     (written before any case runs)
-//!            ──► OUT/cases/<case_id>.parquet                (one per finished case, atomic)
-//!            ──► reduce (crate::reduce) ──► report (crate::report)
+//!            ──► OUT/cases/<case_id>.parquet                (one per finished case, atomic)  stage 2
+//!            ──► reduce (crate::reduce) ──► TABLES/, TABLES/study.json                   stage 3
+//!            ──► report (crate::report) ──► REPORT/                                      stage 4
 //! ```
 //!
 //! - [`study`]: the study file, its expansion into cases, case ids.
@@ -14,6 +15,9 @@
 //!   a rerun skips the finished cases; a failed case becomes an error row.
 //! - [`results`]: the per-case result table (its columns) and reading a
 //!   results folder back.
+//! - [`stages`]: the stages chained as the commands run them (`simulate` a
+//!   study, `reduce`, `report` a folder, `run`, `assess`), each reporting
+//!   what it did as it goes.
 //! - [`site`]: `voidtrack assess`, one inspected site: compliance at the line
 //!   speed, simulated increases at the line speed and the lower speed bands,
 //!   and the recommended speed restriction.
@@ -24,6 +28,7 @@
 
 pub mod results;
 pub mod site;
+pub mod stages;
 pub mod study;
 pub mod sweep;
 

@@ -1,6 +1,10 @@
 //! The pipeline end to end (issue 6): `run` on the quick study and its
 //! files, resume after a kill, shards, thread-count independence, failed
 //! cases, `assess`, and the exit codes.
+//!
+//! The stages are called through the library ([`voidtrack::pipeline::stages`]);
+//! the binary is spawned only where its contract is tested: exit codes,
+//! printed lines and messages, flags, and a sweep killed part-way.
 
 use crate::cli::voidtrack;
 use polars::prelude::*;
@@ -8,6 +12,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant, SystemTime};
+use voidtrack::pipeline::site::Site;
+use voidtrack::pipeline::stages::{self, RunOutcome, RunPaths, Stage};
+use voidtrack::pipeline::study::Study;
+use voidtrack::pipeline::sweep::{Shard, SweepSummary};
 use voidtrack::reduce::{Measure, Tables};
 use voidtrack::table::read_parquet;
 
@@ -34,6 +42,28 @@ fn write_study(dir: &Path, text: &str) -> PathBuf {
     let p = dir.join("study.yaml");
     std::fs::write(&p, text).unwrap();
     p
+}
+
+/// The stages' reports, unprinted.
+fn quiet(_: &Stage<'_>) {}
+
+/// The study file at `path`.
+fn study_at(path: &Path) -> Study {
+    Study::from_argument(path).unwrap().expect("a study file")
+}
+
+/// Stages 1 and 2 of the study file `study` into `out` on a pool of
+/// `threads` threads (as `RAYON_NUM_THREADS` sets the binary's).
+fn simulate_on(threads: usize, study: &Path, out: &Path, shard: Shard) -> SweepSummary {
+    let study = study_at(study);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let (_, summary) = pool
+        .install(|| stages::simulate_study(&study, out, shard, &quiet))
+        .unwrap();
+    summary
 }
 
 /// Sorted so that tables from different runs compare row by row.
@@ -71,16 +101,12 @@ fn reference() -> &'static Path {
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         let study = write_study(&dir, SMALL);
-        let (code, out, err) = run(voidtrack()
-            .env("RAYON_NUM_THREADS", "2")
-            .arg("simulate")
-            .arg(&study)
-            .arg("--out")
-            .arg(dir.join("r")));
-        assert_eq!(code, 0, "{out}{err}");
-        let (code, out, err) = run(voidtrack().arg("reduce").arg(dir.join("r")));
-        assert_eq!(code, 0, "{out}{err}");
-        dir.join("r").join("tables")
+        let sweep = simulate_on(2, &study, &dir.join("r"), Shard::ALL);
+        assert!(sweep.all_ok(), "{sweep:?}");
+        let tables = dir.join("r").join("tables");
+        let reduced = stages::reduce_dir(&[dir.join("r")], &tables).unwrap();
+        assert!(reduced.all_ok(), "{:?}", reduced.statuses);
+        tables
     })
 }
 
@@ -172,22 +198,15 @@ fn quick_study_runs_end_to_end_with_tables_report_and_plots() {
     let tmp = tempfile::tempdir().unwrap();
     let report = tmp.path().join("report");
     let results = tmp.path().join("results");
-    let (code, out, err) = run(voidtrack()
-        .arg("run")
-        .arg("--out")
-        .arg(&report)
-        .arg("--results")
-        .arg(&results));
-    assert_eq!(code, 0, "{out}{err}");
-    for stage in [
-        "stage 1, plan",
-        "stage 2, simulate",
-        "stage 3, reduce",
-        "stage 4, report",
-    ] {
-        assert!(out.contains(stage), "{stage}: {out}");
-    }
-    assert!(out.contains("2 of 2 cases run"), "{out}");
+    let paths = RunPaths {
+        results: results.clone(),
+        report: report.clone(),
+    };
+    let quick = Study::resolve("quick").unwrap();
+    let command = || format!("voidtrack run --out {}", report.display());
+    let o = stages::run_study(&quick, &paths, command(), &quiet).unwrap();
+    assert!(o.all_ok());
+    assert_eq!((o.sweep.ran, o.sweep.in_shard), (2, 2), "{:?}", o.sweep);
 
     // The case list was written, every case finished, one file per case.
     let cases = read_parquet(&results.join("cases.parquet")).unwrap();
@@ -405,17 +424,9 @@ fn quick_study_runs_end_to_end_with_tables_report_and_plots() {
     // A second run resumes: nothing to run, the same report byte for byte.
     let before = std::fs::read(report.join("report.md")).unwrap();
     let html_before = std::fs::read(report.join("index.html")).unwrap();
-    let (code, out, err) = run(voidtrack()
-        .arg("run")
-        .arg("--out")
-        .arg(&report)
-        .arg("--results")
-        .arg(&results));
-    assert_eq!(code, 0, "{out}{err}");
-    assert!(
-        out.contains("0 of 2 cases run") && out.contains("2 finished earlier"),
-        "{out}"
-    );
+    let o = stages::run_study(&quick, &paths, command(), &quiet).unwrap();
+    assert!(o.all_ok());
+    assert_eq!((o.sweep.ran, o.sweep.skipped), (0, 2), "{:?}", o.sweep);
     assert!(
         std::fs::read(report.join("report.md")).unwrap() == before,
         "report.md changed"
@@ -434,20 +445,14 @@ fn shards_on_one_thread_give_the_tables_of_the_unsharded_run_on_two() {
     let mut dirs = Vec::new();
     for k in 1..=2 {
         let dir = tmp.path().join(format!("shard{k}"));
-        let (code, out, err) = run(voidtrack()
-            .env("RAYON_NUM_THREADS", "1")
-            .arg("simulate")
-            .arg(&study)
-            .arg("--shard")
-            .arg(format!("{k}/2"))
-            .arg("--out")
-            .arg(&dir));
-        assert_eq!(code, 0, "{out}{err}");
-        assert!(out.contains("2 of 2 cases run"), "{out}");
+        let shard = Shard { index: k, count: 2 };
+        let s = simulate_on(1, &study, &dir, shard);
+        assert!(s.all_ok(), "{s:?}");
+        assert_eq!((s.ran, s.in_shard), (2, 2), "{s:?}");
         assert_eq!(std::fs::read_dir(dir.join("cases")).unwrap().count(), 2);
         dirs.push(dir);
     }
-    // One shard alone is incomplete.
+    // One shard alone is incomplete: `reduce` says so, with exit code 1.
     let (code, out, _) = run(voidtrack()
         .arg("reduce")
         .arg(&dirs[0])
@@ -456,13 +461,14 @@ fn shards_on_one_thread_give_the_tables_of_the_unsharded_run_on_two() {
     assert_eq!(code, 1, "missing cases: {out}");
     assert!(out.contains("2 missing"), "{out}");
     let tables = tmp.path().join("tables");
-    let (code, out, err) = run(voidtrack()
-        .arg("reduce")
-        .args(&dirs)
-        .arg("--out")
-        .arg(&tables));
-    assert_eq!(code, 0, "{out}{err}");
-    assert!(out.contains("4 ok"), "{out}");
+    let reduced = stages::reduce_dir(&dirs, &tables).unwrap();
+    assert!(reduced.all_ok(), "{:?}", reduced.statuses);
+    assert_eq!(
+        reduced.statuses.get("ok"),
+        Some(&4),
+        "{:?}",
+        reduced.statuses
+    );
     assert_eq!(maxima(&tables), maxima(reference));
     assert_eq!(distribution(&tables), distribution(reference));
     let a = read_parquet(&tables.join("trends.parquet")).unwrap();
@@ -539,8 +545,9 @@ fn a_killed_sweep_resumes_with_no_case_lost_or_run_twice() {
         let now = after.iter().find(|(q, _)| q == p).expect("still there");
         assert_eq!(&now.1, t, "{} rewritten", p.display());
     }
-    let (code, out, err) = run(voidtrack().arg("reduce").arg(&out_dir));
-    assert_eq!(code, 0, "{out}{err}");
+    let reduced =
+        stages::reduce_dir(std::slice::from_ref(&out_dir), &out_dir.join("tables")).unwrap();
+    assert!(reduced.all_ok(), "{:?}", reduced.statuses);
     assert_eq!(maxima(&out_dir.join("tables")), maxima(reference));
     assert_eq!(
         distribution(&out_dir.join("tables")),
@@ -576,6 +583,15 @@ matrix:
         .arg("--results")
         .arg(tmp.path().join("results")));
     assert_eq!(code, 1, "a failed case gives exit code 1: {out}{err}");
+    for stage in [
+        "stage 1, plan",
+        "stage 2, simulate",
+        "stage 3, reduce",
+        "stage 4, report",
+    ] {
+        assert!(out.contains(stage), "{stage}: {out}");
+    }
+    assert!(out.contains("4 of 4 cases run"), "{out}");
     assert!(out.contains("(2 failed)"), "{out}");
     assert!(
         out.contains("positions must increase"),
@@ -689,9 +705,16 @@ fn assess_recommends_the_fastest_speed_that_complies_within_the_limits() {
     // Four ineffective sleepers within 60 ft: too many for 65-100 mph (3),
     // allowed up to 60 mph (6, runs of 1 separated by 2 sound sleepers).
     let site = write_site(tmp.path(), "VSSVSSVSSV");
-    let (code, out, err) = run(voidtrack().arg("assess").arg(&site).arg("--json"));
-    assert_eq!(code, 1, "a restriction is needed: {out}{err}");
-    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let res = tmp.path().join("results");
+    let assessed = stages::assess_site(
+        &Site::resolve(site.to_str().unwrap()).unwrap(),
+        Some(&res),
+        &quiet,
+    )
+    .unwrap();
+    // As printed and read back (the same decimal digits as the binary's).
+    let j: serde_json::Value =
+        serde_json::from_str(&serde_json::to_string_pretty(&assessed).unwrap()).unwrap();
     assert_eq!(j["fine_at_line_speed"], false);
     assert!((j["recommended_speed_mph"].as_f64().unwrap() - 60.0).abs() < 1e-9);
     let speeds = j["speeds"].as_array().unwrap();
@@ -714,6 +737,19 @@ fn assess_recommends_the_fastest_speed_that_complies_within_the_limits() {
             assert!(x["increase_pct"].as_f64().unwrap().is_finite());
         }
     }
+    // The binary prints the same assessment (from the same results) and
+    // says "restrict" with exit code 1.
+    let (code, out, err) = run(voidtrack()
+        .arg("assess")
+        .arg(&site)
+        .arg("--json")
+        .arg("--out")
+        .arg(&res));
+    assert_eq!(code, 1, "a restriction is needed: {out}{err}");
+    let printed: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(printed["recommendation"], j["recommendation"]);
+    assert_eq!(printed["speeds"], j["speeds"]);
+    assert_eq!(printed["cases_run"], 0, "resumed: {out}");
 
     // One void complies at the line speed: exit 0, readable output.
     let site = write_site(tmp.path(), "V");
@@ -760,14 +796,10 @@ fn a_curved_site_runs_the_full_vehicle_through_its_curve() {
     let p = tmp.path().join("site.yaml");
     std::fs::write(&p, format!("{base}radius: 550 m\ncant: 150 mm\n")).unwrap();
     let res = tmp.path().join("results");
-    let (code, out, err) = run(voidtrack()
-        .arg("assess")
-        .arg(&p)
-        .arg("--json")
-        .arg("--out")
-        .arg(&res));
-    assert_eq!(code, 0, "{out}{err}");
-    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let site = Site::resolve(p.to_str().unwrap()).unwrap();
+    let assessed = stages::assess_site(&site, Some(&res), &quiet).unwrap();
+    assert!(assessed.fine_at_line_speed);
+    let j = serde_json::to_value(&assessed).unwrap();
     assert_eq!(j["cant_mm"].as_f64().unwrap(), 150.0);
     let speeds = j["speeds"].as_array().unwrap();
     assert_eq!(speeds.len(), 1);
@@ -834,24 +866,21 @@ fn col_str(df: &DataFrame, name: &str) -> Vec<Option<String>> {
 }
 
 /// Runs a study end to end in a fresh folder (`report/`, `results/`);
-/// returns the folder and the standard output.
-fn run_study(text: &str) -> (tempfile::TempDir, String) {
+/// returns the folder and what the stages did.
+fn run_study(text: &str) -> (tempfile::TempDir, RunOutcome) {
     let tmp = tempfile::tempdir().unwrap();
-    let study = write_study(tmp.path(), text);
-    let (code, out, err) = run(voidtrack()
-        .arg("run")
-        .arg(&study)
-        .arg("--out")
-        .arg(tmp.path().join("report"))
-        .arg("--results")
-        .arg(tmp.path().join("results")));
-    assert_eq!(code, 0, "{out}{err}");
-    (tmp, out)
+    let study = study_at(&write_study(tmp.path(), text));
+    let paths = RunPaths {
+        results: tmp.path().join("results"),
+        report: tmp.path().join("report"),
+    };
+    let o = stages::run_study(&study, &paths, "voidtrack run study.yaml".into(), &quiet).unwrap();
+    assert!(o.all_ok(), "{:?} {:?}", o.sweep, o.reduced.statuses);
+    (tmp, o)
 }
 
 #[test]
 fn the_seed_curved_study_plans_table_4_with_its_cant_deficiencies() {
-    use voidtrack::pipeline::study::Study;
     use voidtrack::standards::{Context, Radius};
     use voidtrack::units::Speed;
     let plan = Study::resolve("seed-curved").unwrap().plan().unwrap();
@@ -967,12 +996,10 @@ matrix:
 
 #[test]
 fn a_curved_study_gives_per_rail_lateral_tables_and_the_curving_figures() {
-    let (tmp, out) = run_study(CURVED);
+    let (tmp, o) = run_study(CURVED);
     let (report, results) = (tmp.path().join("report"), tmp.path().join("results"));
-    assert!(
-        out.contains("2 of 2 cases run in") && out.contains("(0 failed)"),
-        "{out}"
-    );
+    assert_eq!((o.sweep.ran, o.sweep.in_shard), (2, 2), "{:?}", o.sweep);
+    assert!(o.sweep.failures.is_empty(), "{:?}", o.sweep);
     let t = Tables::read(&results.join("tables")).unwrap();
 
     // The planned cant deficiency is the solver's, and the UK form's.
@@ -1161,9 +1188,10 @@ traces:
 
 #[test]
 fn a_study_of_two_track_models_plots_their_traces_together() {
-    let (tmp, out) = run_study(MODELS);
+    let (tmp, o) = run_study(MODELS);
     let (report, results) = (tmp.path().join("report"), tmp.path().join("results"));
-    assert!(out.contains("2 cases (0 voided, 2 nominal"), "{out}");
+    assert_eq!(o.plan.cases.len(), 2);
+    assert!(o.plan.cases.iter().all(|c| !c.voided), "two nominal cases");
     let t = Tables::read(&results.join("tables")).unwrap();
     let names = col_str(&t.trace_stats, "case_name");
     assert_eq!(t.trace_stats.height(), 4, "two cases, two rails");
@@ -1259,12 +1287,10 @@ fn traces_need_histories_and_known_columns() {
         (format!("{MODELS}nominal_twins: false\n"), "layouts"),
     ] {
         let study = write_study(tmp.path(), &text);
-        let (code, _, err) = run(voidtrack()
-            .arg("simulate")
-            .arg(&study)
-            .arg("--out")
-            .arg(tmp.path().join("r")));
-        assert_eq!(code, 2, "{what}: {err}");
+        let err = match Study::from_argument(&study) {
+            Err(e) => e.to_string(),
+            Ok(s) => s.expect("a study").plan().unwrap_err().to_string(),
+        };
         assert!(err.contains(what), "{what}: {err}");
     }
 }

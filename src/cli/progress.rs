@@ -6,8 +6,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::Path;
 use std::sync::OnceLock;
+use voidtrack::pipeline::plan::{BUILD, Plan};
 use voidtrack::pipeline::stages::{Reduced, Reported, Stage};
-use voidtrack::pipeline::study::{BUILD, Plan};
 use voidtrack::pipeline::sweep::{Event, SweepSummary};
 use voidtrack::reduce::TABLES;
 

@@ -5,9 +5,9 @@ use super::Verdict;
 use super::progress::{Progress, print_reduced};
 use std::path::PathBuf;
 use std::time::Instant;
+use voidtrack::pipeline::plan::Study;
 use voidtrack::pipeline::site::Site;
 use voidtrack::pipeline::stages::{self, Reduced, RunPaths, Stage};
-use voidtrack::pipeline::study::Study;
 use voidtrack::quantity::Quantity;
 
 /// Arguments of `voidtrack reduce`.

@@ -9,7 +9,8 @@
 //!            ──► report (crate::report) ──► REPORT/                                      stage 4
 //! ```
 //!
-//! - [`study`]: the study file, its expansion into cases, case ids.
+//! - [`plan`]: stage 1, the study file, its expansion into cases, case ids,
+//!   `study.json`.
 //! - [`sweep`]: stage 2, every case of a plan (or of one shard of it) on the
 //!   solver, in parallel with rayon, each finished case written atomically;
 //!   a rerun skips the finished cases; a failed case becomes an error row.
@@ -26,11 +27,15 @@
 //! that has the same inputs but no voids; percentage increases are taken
 //! against it ([`crate::reduce`]).
 
+pub mod plan;
 pub mod results;
 pub mod site;
 pub mod stages;
-pub mod study;
 pub mod sweep;
+
+/// The old name of [`plan`].
+// TEMP: for the redesign's parallel branches; removed at merge.
+pub use plan as study;
 
 use crate::config::ConfigError;
 

@@ -18,9 +18,9 @@
 //! and an error in a later stage leaves the earlier lines printed.
 
 use super::PipelineError;
+use super::plan::{Plan, Study, StudyMeta};
 use super::results::{STUDY_FILE, read_results};
 use super::site::{Assessment, Site, assess};
-use super::study::{Plan, Study, StudyMeta};
 use super::sweep::{Event, Shard, SweepSummary, simulate};
 use crate::quantity::Quantity;
 use crate::reduce::{Tables, reduce_with_traces};

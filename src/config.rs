@@ -69,6 +69,12 @@ pub fn parse_yaml<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, Co
     })
 }
 
+/// True when YAML `text` is a mapping with the top-level key `key`: how a
+/// study or site file is told from a case file.
+pub(crate) fn top_level_key(text: &str, key: &str) -> bool {
+    matches!(serde_yaml::from_str::<serde_yaml::Value>(text), Ok(serde_yaml::Value::Mapping(m)) if m.contains_key(key))
+}
+
 /// Reads and parses a YAML file.
 pub fn load_yaml<T: DeserializeOwned>(path: &Path) -> Result<T, ConfigError> {
     let text = std::fs::read_to_string(path).map_err(|e| {

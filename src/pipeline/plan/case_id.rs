@@ -7,7 +7,7 @@
 //! id on any machine and in any study; changing a referenced file changes
 //! the id. The build fingerprint is not part of it (see [`super::BUILD`]).
 
-use super::PROGRAM;
+use super::meta::PROGRAM;
 use crate::config::ConfigError;
 use crate::embedded::{Kind, resolve_in};
 use crate::solver::case::CaseFile;

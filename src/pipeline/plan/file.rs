@@ -43,10 +43,10 @@
 //! pattern), and the matrix (at least one row, no empty row or list, no
 //! field the study sets itself).
 
-use super::NOMINAL;
 use super::matrix::key_name;
 use crate::config::ConfigError;
 use crate::embedded;
+use crate::schema::NOMINAL_LAYOUT;
 use crate::standards::layout::parse_pattern;
 use crate::standards::{Radius, RuleKind};
 use crate::units::{Length, Speed};
@@ -276,7 +276,7 @@ impl StudyFile {
                     ),
                 ));
             }
-            if l.name.is_empty() || l.name == NOMINAL {
+            if l.name.is_empty() || l.name == NOMINAL_LAYOUT {
                 return Err(err(
                     &format!("{at}.name"),
                     format!(

@@ -13,6 +13,10 @@ use crate::standards::{Layout, Sleeper};
 use crate::units::Length;
 use serde::{Deserialize, Serialize};
 
+/// The program that writes the files, as recorded in them (and hashed
+/// into every case id).
+pub const PROGRAM: &str = concat!("voidtrack ", env!("CARGO_PKG_VERSION"));
+
 /// A study's description as written to `study.json` in the results and
 /// tables folders: self-contained, so that a report can be made elsewhere.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

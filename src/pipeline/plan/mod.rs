@@ -1,10 +1,10 @@
 //! Studies and their expansion into cases (pipeline stage 1).
 //!
-//! A study file ([`file`]) names the case inputs once, the void layouts
-//! and a run matrix; planning expands it into its cases, in steps named by
-//! this module's files:
+//! A study file ([`file`](mod@file)) names the case inputs once, the void
+//! layouts and a run matrix; planning expands it into its cases, in steps
+//! named by this module's files:
 //!
-//! 1. [`file`]: the study file as written and its checks
+//! 1. [`file`](mod@file): the study file as written and its checks
 //!    ([`Study::parse`]);
 //! 2. `matrix`: each row of the run matrix expanded into its points (the
 //!    cartesian product of its lists, the first key varying slowest);
@@ -34,7 +34,7 @@ pub mod meta;
 mod section;
 
 pub use file::{GenerateSpec, LayoutSpec, StudyFile, TRACE_WHEEL_COLUMNS, TraceSpec};
-pub use meta::{LayoutMeta, LayoutRecord, StudyMeta};
+pub use meta::{LayoutMeta, LayoutRecord, PROGRAM, StudyMeta};
 pub use section::voided_pattern;
 // TEMP: for the redesign's parallel branches (site.rs imports them from
 // here); removed at merge.
@@ -49,14 +49,11 @@ use crate::standards::{Radius, Standard};
 use crate::track::TrackParams;
 use crate::units::Length;
 use matrix::{Point, point_label, product};
-use section::SectionLayout;
+use section::{Placement, SectionLayout};
 use serde_yaml::Mapping;
 use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, HashSet};
 use std::path::{Path, PathBuf};
-
-/// The program that writes the files, as recorded in them.
-pub const PROGRAM: &str = concat!("voidtrack ", env!("CARGO_PKG_VERSION"));
 
 /// The fingerprint of the source that computes results (`build.rs`: every
 /// file under `src/` but the report and CLI code, and `Cargo.lock`). Each
@@ -340,7 +337,14 @@ impl<'s> Expansion<'s> {
         let at = format!("layouts[{li}] (`{}`)", spec.name);
         let key = (li, p.n);
         if let std::collections::btree_map::Entry::Vacant(e) = self.sections.entry(key) {
-            e.insert(study.section(spec, &at, p.n, p.spacing, &self.standard, self.radius)?);
+            let placement = Placement {
+                origin: &study.origin,
+                base: study.base(),
+                gap: f.gap,
+                standard: &self.standard,
+                radius: self.radius,
+            };
+            e.insert(placement.section(spec, &at, p.n, p.spacing)?);
         }
         let section = &self.sections[&key];
         let mut vmap = p.map.clone();

@@ -10,14 +10,14 @@
 //! with the study's gap, or the measurements as they are.
 
 use super::file::{GenerateSpec, LayoutSpec};
-use super::{PipelineError, Study};
 use crate::config::ConfigError;
+use crate::pipeline::PipelineError;
 use crate::solver::case::{VoidEnd, VoidSpec};
 use crate::standards::layout::parse_pattern;
 use crate::standards::{Context, GenerateRequest, Layout, Radius, Sleeper, Standard, generate};
 use crate::units::Length;
 use serde_yaml::{Mapping, Value};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// How a placed layout enters the case.
 pub(super) enum SectionSource {
@@ -85,19 +85,31 @@ fn place(
     Ok(offset)
 }
 
-impl Study {
+/// What a study gives every placement of its layouts.
+pub(super) struct Placement<'a> {
+    /// The study's path or built-in repository path, for errors.
+    pub(super) origin: &'a str,
+    /// The folder measured CSVs are read from (`None` for a built-in).
+    pub(super) base: Option<&'a Path>,
+    /// The study's gap, checked on pattern and generated layouts.
+    pub(super) gap: Length,
+    /// The study's standard.
+    pub(super) standard: &'a Standard,
+    /// The study's site.
+    pub(super) radius: Radius,
+}
+
+impl Placement<'_> {
     /// A layout spec placed on a flexible section of `n` sleepers, `spacing`
-    /// apart; `at` names the layout in errors, `radius` is the study's site.
+    /// apart; `at` names the layout in errors.
     pub(super) fn section(
         &self,
         spec: &LayoutSpec,
         at: &str,
         n: usize,
         spacing: f64,
-        standard: &Standard,
-        radius: Radius,
     ) -> Result<SectionLayout, PipelineError> {
-        let origin = &self.origin;
+        let (origin, standard) = (self.origin, self.standard);
         let place = |len: usize| place(origin, at, spec.at, n, len);
         let threshold = standard.ineffective.void_gap;
         if let Some(p) = &spec.pattern {
@@ -105,7 +117,7 @@ impl Study {
             let offset = place(flags.len())?;
             let mut full = vec![false; n];
             full[offset..offset + flags.len()].copy_from_slice(&flags);
-            let checked = Layout::from_flags(&full, Length(spacing), self.file.gap)?;
+            let checked = Layout::from_flags(&full, Length(spacing), self.gap)?;
             return Ok(SectionLayout {
                 source: SectionSource::Flags(flags_string(&full)),
                 description: format!("pattern {p} from sleeper {offset}"),
@@ -132,7 +144,7 @@ impl Study {
             ));
         }
         if let Some(csv) = &spec.csv {
-            let path = match self.base() {
+            let path = match self.base {
                 Some(b) => b.join(csv),
                 None => PathBuf::from(csv),
             };
@@ -146,7 +158,7 @@ impl Study {
             ));
         }
         let g = spec.generate.as_ref().expect("validated: one source");
-        self.generated_section(g, at, n, spacing, standard, radius)
+        self.generated_section(g, at, n, spacing)
     }
 
     /// A layout from the standard's generator over the whole section.
@@ -156,10 +168,8 @@ impl Study {
         at: &str,
         n: usize,
         spacing: f64,
-        standard: &Standard,
-        radius: Radius,
     ) -> Result<SectionLayout, PipelineError> {
-        let origin = &self.origin;
+        let (origin, standard, radius) = (self.origin, self.standard, self.radius);
         let threshold = standard.ineffective.void_gap;
         let r = match &g.radius {
             Some(r) => r.parse().map_err(|e| ConfigError::new(origin, at, e))?,
@@ -195,7 +205,7 @@ impl Study {
             )
         })?;
         let flags = found.layout.ineffective(threshold);
-        let checked = Layout::from_flags(&flags, Length(spacing), self.file.gap)?;
+        let checked = Layout::from_flags(&flags, Length(spacing), self.gap)?;
         let band = standard
             .select(req.context.selector, req.context.site)?
             .speed_band

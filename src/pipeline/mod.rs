@@ -1,19 +1,24 @@
-//! The pipeline: from a study file to per-case result files (stages 1 and
-//! 2 of `../shared/design/ARCHITECTURE.md`), and the site assessment.
+//! The pipeline: a study file through its four stages, and the site
+//! assessment.
 //!
 //! ```text
-//! study.yaml ──► plan (layouts × run matrix × nominal twins, stable ids)
+//! study.yaml ──► plan (layouts × run matrix × nominal twins, stable ids)       stage 1
 //!            ──► OUT/study.json, OUT/cases.parquet|csv     (written before any case runs)
-//!            ──► OUT/cases/<case_id>.parquet                (one per finished case, atomic)
-//!            ──► reduce (crate::reduce) ──► report (crate::report)
+//!            ──► OUT/cases/<case_id>.parquet                (one per finished case, atomic)  stage 2
+//!            ──► reduce (crate::reduce) ──► TABLES/, TABLES/study.json                   stage 3
+//!            ──► report (crate::report) ──► REPORT/                                      stage 4
 //! ```
 //!
-//! - [`study`]: the study file, its expansion into cases, case ids.
+//! - [`plan`]: stage 1, the study file, its expansion into cases, case ids,
+//!   `study.json`.
 //! - [`sweep`]: stage 2, every case of a plan (or of one shard of it) on the
 //!   solver, in parallel with rayon, each finished case written atomically;
 //!   a rerun skips the finished cases; a failed case becomes an error row.
 //! - [`results`]: the per-case result table (its columns) and reading a
 //!   results folder back.
+//! - [`stages`]: the stages chained as the commands run them (`simulate` a
+//!   study, `reduce`, `report` a folder, `run`, `assess`), each reporting
+//!   what it did as it goes.
 //! - [`site`]: `voidtrack assess`, one inspected site: compliance at the line
 //!   speed, simulated increases at the line speed and the lower speed bands,
 //!   and the recommended speed restriction.
@@ -22,10 +27,15 @@
 //! that has the same inputs but no voids; percentage increases are taken
 //! against it ([`crate::reduce`]).
 
+pub mod plan;
 pub mod results;
 pub mod site;
-pub mod study;
+pub mod stages;
 pub mod sweep;
+
+/// The old name of [`plan`].
+// TEMP: for the redesign's parallel branches; removed at merge.
+pub use plan as study;
 
 use crate::config::ConfigError;
 

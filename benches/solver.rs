@@ -4,7 +4,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
-use voidtrack::solver::case::{CaseFile, run_case};
+use voidtrack::case::{CaseFile, run_case};
 
 fn bench_run(c: &mut Criterion) {
     let case = CaseFile::from_yaml(

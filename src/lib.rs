@@ -20,6 +20,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod analytic;
+pub mod case;
 pub mod config;
 pub mod contact;
 pub mod embedded;

@@ -31,7 +31,7 @@ pub struct HuntingArgs {
     #[arg(long, default_value = voidtrack::embedded::DEFAULT_RAIL_PROFILE)]
     pub rail: String,
     /// Friction coefficient.
-    #[arg(long, default_value_t = voidtrack::solver::case::DEFAULT_FRICTION)]
+    #[arg(long, default_value_t = voidtrack::case::DEFAULT_FRICTION)]
     pub friction: f64,
     /// Lowest speed searched.
     #[arg(long, default_value = "60km/h")]

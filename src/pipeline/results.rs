@@ -45,9 +45,9 @@
 
 use super::PipelineError;
 use super::study::{BUILD, PROGRAM, Plan, PlannedCase, StudyMeta};
+use crate::case::CaseOutput;
 use crate::frame::Rail;
 use crate::reduce::Measure;
-use crate::solver::case::CaseOutput;
 use crate::table::{TableError, read_parquet, write_csv, write_parquet};
 use polars::prelude::*;
 use std::path::{Path, PathBuf};

@@ -22,7 +22,7 @@
 use super::PipelineError;
 use super::results::{Prior, case_file, case_frame, prior_result, write_case_list};
 use super::study::{Plan, PlannedCase};
-use crate::solver::case::{CaseOutput, run_case};
+use crate::case::{CaseOutput, run_case};
 use crate::table::{TableError, write_parquet};
 use rayon::prelude::*;
 use std::fmt;

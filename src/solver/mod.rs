@@ -8,9 +8,9 @@
 //! - [`vehicle_input`]: the vehicle as the solver sees it (from [`crate::vehicle`]), or moving forces;
 //! - [`moving_track`]: the seed's standard moving-track model;
 //! - [`vertical`]: the coupled vertical solver;
-//! - [`case`]: case files, runs and their output files.
 
-pub mod case;
+// TEMP: for the redesign's parallel branches; removed at merge
+pub use crate::case;
 pub(crate) mod condense;
 pub mod contact_law;
 pub mod curve;

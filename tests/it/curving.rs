@@ -2,12 +2,12 @@
 //! physics: steady curving balance, symmetry, stability, the contact module
 //! used as is, the seed's curved findings.
 
+use voidtrack::case::{CaseFile, run_case};
 use voidtrack::contact::fastsim::{Creepage, TangentialPatch, fastsim};
 use voidtrack::contact::geometry::TrackLayout;
 use voidtrack::contact::{rail60e1, s1002};
 use voidtrack::embedded::{Kind, resolve};
 use voidtrack::frame::{GRAVITY, Rail};
-use voidtrack::solver::case::{CaseFile, run_case};
 use voidtrack::solver::curve::{CurveDirection, TrackGeometry};
 use voidtrack::solver::full::{
     ContactModels, FullResult, FullSimulation, FullSpec, FullTrack, FullVehicle,

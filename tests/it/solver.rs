@@ -4,9 +4,9 @@
 
 use voidtrack::analytic::moving_load::MovingLoadBeam;
 use voidtrack::analytic::{BeamTheory, reference};
+use voidtrack::case::{CaseFile, run_case};
 use voidtrack::embedded::{Kind, resolve};
 use voidtrack::frame::Rail;
-use voidtrack::solver::case::{CaseFile, run_case};
 use voidtrack::solver::contact_law::ContactLaw;
 use voidtrack::solver::scheme::Newmark;
 use voidtrack::solver::vehicle_input::{MovingForce, VehicleDynamics, VehicleInput};
@@ -400,7 +400,7 @@ fn one_void_case_reproduces_the_seeds_qualitative_findings() {
     )
     .unwrap();
     let nominal = run_case(&case("vehicle: class91\nspeed: 161 km/h\n"), None).unwrap();
-    let at = |o: &voidtrack::solver::case::CaseOutput, i: usize| {
+    let at = |o: &voidtrack::case::CaseOutput, i: usize| {
         o.result
             .sleepers
             .iter()
@@ -424,7 +424,7 @@ fn one_void_case_reproduces_the_seeds_qualitative_findings() {
         inc(24)
     );
     assert!(inc(24) > 2.0 * inc(23).abs() && inc(26) > 2.0 * inc(27).abs());
-    let m = |o: &voidtrack::solver::case::CaseOutput| o.result.maxima;
+    let m = |o: &voidtrack::case::CaseOutput| o.result.maxima;
     let rise = |a: f64, b: f64| a / b - 1.0;
     let wheel = rise(
         m(&void).wheel_rail_force.value,

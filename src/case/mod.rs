@@ -28,18 +28,22 @@
 //! length `1.25·π·L` of seed section 5 at each end (sleepers in it; wheels
 //! while in it).
 
-use super::contact_law::ContactLaw;
-use super::curve::{CurveDirection, TrackGeometry};
-use super::full::{ContactModels, FullResult, FullSimulation, FullSpec, FullTrack, FullVehicle};
-use super::irregularity::{Component, SyntheticIrregularity};
-use super::moving_track::MovingTrack;
-use super::scheme::Newmark;
-use super::vehicle_input::{MovingForce, VehicleDynamics, VehicleInput};
-use super::vertical::{Irregularity, RunResult, RunSpec, Simulation, SolverError, TrackRef};
 use crate::config::{Checker, ConfigError, parse_yaml};
 use crate::contact::hertz::{Elastic, hertz_constant_radii};
 use crate::embedded::{self, Kind, path_in, resolve_in};
 use crate::frame::Rail;
+use crate::solver::contact_law::ContactLaw;
+use crate::solver::curve::{CurveDirection, TrackGeometry};
+use crate::solver::full::{
+    ContactModels, FullResult, FullSimulation, FullSpec, FullTrack, FullVehicle,
+};
+use crate::solver::irregularity::{Component, SyntheticIrregularity};
+use crate::solver::moving_track::MovingTrack;
+use crate::solver::scheme::Newmark;
+use crate::solver::vehicle_input::{MovingForce, VehicleDynamics, VehicleInput};
+use crate::solver::vertical::{
+    Irregularity, RunResult, RunSpec, Simulation, SolverError, TrackRef,
+};
 use crate::standards::layout::{Layout, is_pattern};
 use crate::table::{TableError, write_parquet};
 use crate::track::{Subsystem, TrackModel, TrackOptions, TrackParams};
@@ -514,7 +518,7 @@ pub struct CaseOutput {
 }
 
 fn extreme_json(
-    e: &super::vertical::Extreme,
+    e: &crate::solver::vertical::Extreme,
     what: &str,
     scale: f64,
     wheelsets: Option<&[usize]>,

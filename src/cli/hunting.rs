@@ -3,15 +3,12 @@
 
 use super::Verdict;
 use anyhow::Context;
+use voidtrack::case::build::stability_setup;
 use voidtrack::contact::ProfileKind;
-use voidtrack::contact::geometry::{
-    GeometryConfig, TrackLayout, WheelsetGeometry, WheelsetLayout, equivalent_conicity,
-};
 use voidtrack::contact::profile::resolve_profile;
 use voidtrack::embedded::{Kind, resolve};
-use voidtrack::solver::full::{ContactModels, FullVehicle};
-use voidtrack::solver::stability::critical_speed;
-use voidtrack::track::{Subsystem, TrackModel, TrackOptions, TrackParams};
+use voidtrack::solver::stability::{critical_speed, equivalent_conicities};
+use voidtrack::track::TrackParams;
 use voidtrack::units::Speed;
 use voidtrack::vehicle::Vehicle;
 
@@ -46,55 +43,38 @@ pub fn run(a: HuntingArgs) -> anyhow::Result<Verdict> {
     let tsrc = resolve(Kind::Track, &a.track)?;
     let params = TrackParams::from_yaml(&tsrc.text, &tsrc.origin)?;
     let vehicle = Vehicle::resolve(&a.vehicle)?;
-    let fv = FullVehicle::new(&vehicle)?;
     let wheel = resolve_profile(&a.wheel, ProfileKind::Wheel)
         .with_context(|| format!("--wheel {}", a.wheel))?;
     let rail = resolve_profile(&a.rail, ProfileKind::Rail)
         .with_context(|| format!("--rail {}", a.rail))?;
-    let layout = TrackLayout {
-        inclination: params.rail.inclination.0,
-        ..TrackLayout::default()
-    };
-    let radius = fv.wheelsets.first().map_or(0.5, |w| w.radius);
-    let geom = WheelsetGeometry::symmetric(
-        &wheel,
-        &rail,
-        &GeometryConfig {
-            track: layout,
-            wheelset: WheelsetLayout {
-                nominal_radius: radius,
-                ..WheelsetLayout::default()
-            },
-            ..GeometryConfig::default()
-        },
-    )?;
-    let rows = geom.rigid_table(-0.012, 0.012, 1e-4)?;
+    let setup = stability_setup(&vehicle, &params, &wheel, &rail, a.friction)?;
     print!(
         "equivalent conicity of {} on {} at 1:{:.0}:",
         wheel.name,
         rail.name,
         1.0 / params.rail.inclination.0.tan()
     );
-    for amp in [1.0, 2.0, 3.0, 4.0, 6.0] {
-        print!(
-            "  {amp:.0} mm {:.3}",
-            equivalent_conicity(&rows, amp * 1e-3)?
-        );
-    }
-    println!();
-    let contact = ContactModels::new(
-        &fv,
+    let amplitudes = [1.0, 2.0, 3.0, 4.0, 6.0];
+    let conicity = equivalent_conicities(
+        &setup.vehicle,
         &wheel,
         &rail,
-        layout,
-        a.friction,
-        params.rail.head_height.0,
+        &params,
+        &amplitudes.map(|a| a * 1e-3),
     )?;
-    let mut o = TrackOptions::defaults(&params);
-    o.subsystem = Subsystem::Full;
-    o.sleepers = 3;
-    let track = TrackModel::new(&params, &o)?;
-    let (v, runs) = critical_speed(&fv, &contact, &track, a.from.0, a.to.0, 1.0 / 3.6)?;
+    for (amp, c) in amplitudes.iter().zip(conicity) {
+        print!("  {amp:.0} mm {c:.3}");
+    }
+    println!();
+    let fv = &setup.vehicle;
+    let (v, runs) = critical_speed(
+        fv,
+        &setup.contact,
+        &setup.track,
+        a.from.0,
+        a.to.0,
+        1.0 / 3.6,
+    )?;
     for r in &runs {
         println!(
             "  {:>6.1} km/h: residual lateral motion {:.3} mm after 3 s from a 3 mm offset: {}",

@@ -206,8 +206,9 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
     case.validate("simulate")?;
     let out = run_case(&case, base.as_deref())?;
     out.write(&args.out, case.outputs.histories)?;
+    use voidtrack::case::summary::ExtremeSummary as Extreme;
     let s = &out.summary;
-    let m = &s["max"];
+    let m = &s.max;
     // A case without a name is called after its vehicle and speed: print that once.
     let named = case
         .name
@@ -216,61 +217,68 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
     println!(
         "{}{} at {:.0} km/h on {} ({} track, {} contact), {} DOFs, {} steps of {} s in {:.2} s",
         named,
-        s["vehicle"].as_str().unwrap_or(""),
-        s["speed_kmh"].as_f64().unwrap_or(0.0),
-        s["track"].as_str().unwrap_or(""),
-        s["track_model"].as_str().unwrap_or(""),
-        s["contact"].as_str().unwrap_or(""),
-        s["dofs"],
-        s["steps"],
-        s["dt_s"],
-        s["wall_time_s"].as_f64().unwrap_or(0.0)
+        s.vehicle,
+        s.speed_kmh,
+        s.track,
+        track_model_name(s.track_model),
+        s.contact,
+        s.dofs,
+        s.steps,
+        serde_json::to_string(&s.dt_s).unwrap_or_default(),
+        s.wall_time_s
     );
-    let line = |label: &str, key: &str, unit: &str, at: &str| {
-        let e = &m[key];
-        if e.is_null() {
-            return;
-        }
+    let line = |label: &str, e: Option<&Extreme>, unit: &str| {
+        let Some(e) = e else { return };
+        let (at, index) = match (e.wheel, e.sleeper) {
+            (Some(w), _) => ("wheel", w),
+            (None, Some(i)) => ("sleeper", i),
+            (None, None) => return,
+        };
         println!(
-            "  max {label:<22} {:>8.2} {unit:<4} at {at} {} ({} rail), t = {:.4} s",
-            e["value"].as_f64().unwrap_or(f64::NAN),
-            e[at],
-            e["rail"].as_str().unwrap_or(""),
-            e["time_s"].as_f64().unwrap_or(f64::NAN)
+            "  max {label:<22} {:>8.2} {unit:<4} at {at} {index} ({} rail), t = {:.4} s",
+            e.value, e.rail, e.time_s
         );
     };
-    if s["radius_m"].is_number() {
+    if let Some(radius) = s.radius_m {
         println!(
-            "  curve R {:.0} m, cant {:.0} mm: cant deficiency {:.0} mm; high rail {}",
-            s["radius_m"].as_f64().unwrap_or(0.0),
-            s["cant_mm"].as_f64().unwrap_or(0.0),
-            s["cant_deficiency_mm"].as_f64().unwrap_or(0.0),
-            if s["rails"]["left"] == "high" {
+            "  curve R {radius:.0} m, cant {:.0} mm: cant deficiency {:.0} mm; high rail {}",
+            s.cant_mm,
+            s.cant_deficiency_mm,
+            if s.rails.left == "high" {
                 "left"
             } else {
                 "right"
             }
         );
     }
-    line("wheel-rail force", "wheel_rail_force_kn", "kN", "wheel");
-    line("Y/Q", "y_over_q", "", "wheel");
-    line("lateral wheel force", "lateral_force_kn", "kN", "wheel");
-    line("pad force", "pad_force_kn", "kN", "sleeper");
-    line("ballast force", "ballast_force_kn", "kN", "sleeper");
-    line("rail foot stress", "rail_foot_stress_mpa", "MPa", "sleeper");
-    line("lateral pad force", "lateral_pad_force_kn", "kN", "sleeper");
+    fn lateral(e: &Option<Option<Extreme>>) -> Option<&Extreme> {
+        e.as_ref().and_then(Option::as_ref)
+    }
+    line("wheel-rail force", m.wheel_rail_force_kn.as_ref(), "kN");
+    line("Y/Q", lateral(&m.y_over_q), "");
+    line("lateral wheel force", lateral(&m.lateral_force_kn), "kN");
+    line("pad force", m.pad_force_kn.as_ref(), "kN");
+    line("ballast force", m.ballast_force_kn.as_ref(), "kN");
+    line("rail foot stress", m.rail_foot_stress_mpa.as_ref(), "MPa");
+    line("lateral pad force", lateral(&m.lateral_pad_force_kn), "kN");
     line(
         "lateral ballast force",
-        "lateral_ballast_force_kn",
+        lateral(&m.lateral_ballast_force_kn),
         "kN",
-        "sleeper",
     );
     line(
         "rail foot-edge stress",
-        "rail_lateral_stress_mpa",
+        lateral(&m.rail_lateral_stress_mpa),
         "MPa",
-        "sleeper",
     );
     println!("  written to {}", args.out.display());
     Ok(Verdict::Pass)
+}
+
+/// The name of a track model as the summary writes it.
+fn track_model_name(kind: TrackModelKind) -> &'static str {
+    match kind {
+        TrackModelKind::Flexible => "flexible",
+        TrackModelKind::Moving => "moving",
+    }
 }

@@ -3,10 +3,11 @@
 use super::Verdict;
 use anyhow::{Context, bail};
 use std::path::PathBuf;
+use voidtrack::case::build::{VoidError, void_gaps};
+use voidtrack::case::{VoidEnd, VoidSpec};
 use voidtrack::embedded::{Kind, resolve};
 use voidtrack::frame::Rail;
 use voidtrack::fsio::write_atomic;
-use voidtrack::standards::layout::{Layout, is_pattern};
 use voidtrack::track::receptance::{
     Direction, Excitation, Position, frequency_grid, peaks, receptance,
 };
@@ -152,42 +153,31 @@ fn apply_voids(
     gap: f64,
     spacing: f64,
 ) -> anyhow::Result<()> {
-    let n = o.sleepers;
-    o.gaps = vec![[0.0; 2]; n];
-    if let Some(l) = layout {
-        let path = std::path::Path::new(l);
-        let layout = if is_pattern(l) {
-            Layout::from_pattern(l, Length(spacing), Length(gap))?
-        } else if path.is_file() {
-            Layout::load_csv(path)?
-        } else {
-            bail!(
-                "--layout {l}: neither a layout string (only S and V letters) nor an existing CSV file"
-            );
-        };
-        if layout.len() > n {
-            bail!(
-                "--layout has {} sleepers but the flexible section has {n} (use --sleepers)",
-                layout.len()
-            );
-        }
-        for (i, g) in layout.gaps().into_iter().enumerate() {
-            o.gaps[i] = [g, g];
-        }
-    }
-    for v in voids {
-        if v.sleeper >= n {
-            bail!(
-                "--void {}: sleeper {} does not exist (sleepers 0 to {})",
-                v.sleeper,
-                v.sleeper,
-                n - 1
-            );
-        }
-        for r in &v.ends {
-            o.gaps[v.sleeper][r.index()] = v.gap;
-        }
-    }
+    let specs: Vec<VoidSpec> = voids
+        .iter()
+        .map(|v| VoidSpec {
+            sleeper: v.sleeper,
+            gap: Length(v.gap),
+            end: match v.ends[..] {
+                [Rail::Left] => VoidEnd::Left,
+                [Rail::Right] => VoidEnd::Right,
+                _ => VoidEnd::Both,
+            },
+        })
+        .collect();
+    o.gaps = void_gaps(
+        o.sleepers,
+        Length(spacing),
+        layout,
+        Length(gap),
+        &specs,
+        None,
+    )
+    .map_err(|e| match e {
+        VoidError::LayoutTooLong { .. } => anyhow::anyhow!("--layout: {e} (use --sleepers)"),
+        VoidError::NoSuchSleeper { sleeper, .. } => anyhow::anyhow!("--void {sleeper}: {e}"),
+        VoidError::Layout(_) => anyhow::anyhow!("--layout: {e}"),
+    })?;
     Ok(())
 }
 

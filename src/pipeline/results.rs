@@ -46,6 +46,7 @@
 use super::PipelineError;
 use super::study::{BUILD, PROGRAM, Plan, PlannedCase, StudyMeta};
 use crate::case::CaseOutput;
+use crate::case::files::{WHEELS_FILE, read_summary};
 use crate::frame::Rail;
 use crate::reduce::Measure;
 use crate::table::{TableError, read_parquet, write_csv, write_parquet};
@@ -223,18 +224,6 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
             gap_mm: None,
         });
     }
-    // The gaps of each sleeper end, from the summary's void list.
-    let mut gaps = std::collections::HashMap::new();
-    if let Some(voids) = out.summary["voids"].as_array() {
-        for v in voids {
-            if let (Some(i), Some(g)) = (v["sleeper"].as_u64(), v["gap_mm"].as_array()) {
-                let g: Vec<f64> = g.iter().filter_map(|x| x.as_f64()).collect();
-                if g.len() == 2 {
-                    gaps.insert(i as usize, [g[0], g[1]]);
-                }
-            }
-        }
-    }
     // Per sleeper (index, position, per-rail maxima of each quantity, SI).
     let mut per_sleeper: Vec<SleeperValues> = r
         .sleepers
@@ -273,7 +262,7 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
     for (index, x, values) in &per_sleeper {
         for rail in Rail::BOTH {
             let k = rail.index();
-            let gap = gaps.get(index).map_or(0.0, |g| g[k]);
+            let gap = out.summary.gap_mm(*index)[k];
             for (m, v) in values {
                 let row = MaxRow {
                     scope: "sleeper",
@@ -297,11 +286,8 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
         }
     }
     // Wheels: the history samples while the wheel is in the monitored zone.
-    let zone_m: Vec<f64> = out.summary["monitored_zone_m"]
-        .as_array()
-        .map(|a| a.iter().filter_map(|v| v.as_f64()).collect())
-        .unwrap_or_default();
-    if let [z0, z1] = zone_m[..] {
+    let [z0, z1] = out.summary.monitored_zone_m;
+    {
         let h = &r.history;
         let (x0, v) = out.kinematics;
         for (c, &(xo, rail, set)) in out.wheels.iter().enumerate() {
@@ -518,28 +504,13 @@ fn read_traces(
         let Some(dir) = dirs
             .iter()
             .map(|d| d.join(CASES_DIR).join(&id))
-            .find(|d| d.join("wheels.parquet").is_file())
+            .find(|d| d.join(WHEELS_FILE).is_file())
         else {
             continue;
         };
-        let sp = dir.join("summary.json");
-        let summary: serde_json::Value = std::fs::read_to_string(&sp)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| {
-                PipelineError::Results(format!("{}: missing or not JSON", sp.display()))
-            })?;
-        let zone: Vec<f64> = summary["monitored_zone_m"]
-            .as_array()
-            .map(|a| a.iter().filter_map(|v| v.as_f64()).collect())
-            .unwrap_or_default();
-        let [z0, z1] = zone[..] else {
-            return Err(PipelineError::Results(format!(
-                "{}: no monitored_zone_m",
-                sp.display()
-            )));
-        };
-        let wp = dir.join("wheels.parquet");
+        let summary = read_summary(&dir).map_err(|e| PipelineError::Results(e.to_string()))?;
+        let [z0, z1] = summary.monitored_zone_m;
+        let wp = dir.join(WHEELS_FILE);
         let wheels = read_parquet(&wp)?;
         for spec in specs {
             if wheels.column(&spec.column).is_err() {

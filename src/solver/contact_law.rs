@@ -20,6 +20,16 @@ pub enum ContactLaw {
     Linear,
 }
 
+impl ContactLaw {
+    /// The name in case files and summaries (`hertz`, `linear`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactLaw::Hertz => "hertz",
+            ContactLaw::Linear => "linear",
+        }
+    }
+}
+
 /// A normal contact spring of one wheel.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NormalSpring {

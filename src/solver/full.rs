@@ -230,7 +230,34 @@ pub struct ContactModels {
     pub half_spacing: f64,
 }
 
+/// The contact layout of a track: its rail inclination, the standard gauge.
+pub fn track_layout(params: &crate::track::TrackParams) -> crate::contact::geometry::TrackLayout {
+    crate::contact::geometry::TrackLayout {
+        inclination: params.rail.inclination.0,
+        ..Default::default()
+    }
+}
+
 impl ContactModels {
+    /// [`ContactModels::new`] on the layout ([`track_layout`]) and rail
+    /// head height of the track `params`.
+    pub fn on_track(
+        vehicle: &FullVehicle,
+        wheel: &crate::contact::Profile,
+        rail: &crate::contact::Profile,
+        params: &crate::track::TrackParams,
+        friction: f64,
+    ) -> Result<ContactModels, crate::contact::ContactError> {
+        ContactModels::new(
+            vehicle,
+            wheel,
+            rail,
+            track_layout(params),
+            friction,
+            params.rail.head_height.0,
+        )
+    }
+
     /// Builds the geometry tables for each wheelset of `vehicle` from the
     /// wheel and rail profiles on the track's layout (gauge, inclination)
     /// and the wheelsets' radii (one table per distinct radius).

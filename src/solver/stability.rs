@@ -11,10 +11,14 @@
 //! the profile pair's equivalent conicity falls with the amplitude.
 
 use super::curve::TrackGeometry;
-use super::full::{ContactModels, FullSimulation, FullSpec, FullTrack, FullVehicle};
+use super::full::{ContactModels, FullSimulation, FullSpec, FullTrack, FullVehicle, track_layout};
 use super::scheme::Newmark;
 use super::vertical::SolverError;
-use crate::track::TrackModel;
+use crate::contact::geometry::{
+    GeometryConfig, WheelsetGeometry, WheelsetLayout, equivalent_conicity,
+};
+use crate::contact::{ContactError, Profile};
+use crate::track::{TrackModel, TrackParams};
 
 /// The outcome of one stability run.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -99,4 +103,34 @@ pub fn critical_speed(
         }
     }
     Ok((Some(0.5 * (a + b)), runs))
+}
+
+/// The equivalent conicity of the profiles `wheel` on `rail` at each
+/// amplitude (m) of a wheelset of `vehicle`'s first wheel radius on the
+/// track `params`, from the rigid-wheelset contact table over ±12 mm.
+pub fn equivalent_conicities(
+    vehicle: &FullVehicle,
+    wheel: &Profile,
+    rail: &Profile,
+    params: &TrackParams,
+    amplitudes: &[f64],
+) -> Result<Vec<f64>, ContactError> {
+    let radius = vehicle.wheelsets.first().map_or(0.5, |w| w.radius);
+    let geom = WheelsetGeometry::symmetric(
+        wheel,
+        rail,
+        &GeometryConfig {
+            track: track_layout(params),
+            wheelset: WheelsetLayout {
+                nominal_radius: radius,
+                ..WheelsetLayout::default()
+            },
+            ..GeometryConfig::default()
+        },
+    )?;
+    let rows = geom.rigid_table(-0.012, 0.012, 1e-4)?;
+    amplitudes
+        .iter()
+        .map(|&a| equivalent_conicity(&rows, a))
+        .collect()
 }

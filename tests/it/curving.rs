@@ -260,9 +260,7 @@ fn seed_curved_case_stays_below_nadal_and_voids_raise_track_forces_on_both_rails
     let (fv, fn_) = (void.full.as_ref().unwrap(), nominal.full.as_ref().unwrap());
     println!(
         "Y/Q void {:.3} nominal {:.3}; D {:.0} mm",
-        fv.maxima.y_over_q.value,
-        fn_.maxima.y_over_q.value,
-        void.summary["cant_deficiency_mm"].as_f64().unwrap()
+        fv.maxima.y_over_q.value, fn_.maxima.y_over_q.value, void.summary.cant_deficiency_mm
     );
     assert!(
         fv.maxima.y_over_q.value < 0.6 && fn_.maxima.y_over_q.value < 0.6,
@@ -305,8 +303,9 @@ fn the_sharpest_seed_curve_runs_through_the_flange_contact_at_the_section_end() 
     )
     .unwrap();
     let out = run_case(&case, None).unwrap();
-    let d = out.summary["cant_deficiency_mm"].as_f64().unwrap();
-    let yq = out.summary["max"]["y_over_q"]["value"].as_f64().unwrap();
+    let d = out.summary.cant_deficiency_mm;
+    let y_over_q = out.summary.max.y_over_q.clone().flatten().unwrap();
+    let yq = y_over_q.value;
     let s = out.result.stats;
     println!(
         "D {d:.0} mm, Y/Q {yq:.3}; Newton {} iterations in {} steps, at most {}",
@@ -314,5 +313,5 @@ fn the_sharpest_seed_curve_runs_through_the_flange_contact_at_the_section_end() 
     );
     assert!((d - 251.0).abs() < 1.0, "D = {d}");
     assert!(yq > 0.2 && yq < 1.2, "Y/Q = {yq}");
-    assert_eq!(out.summary["max"]["y_over_q"]["rail"], "high");
+    assert_eq!(y_over_q.rail, "high");
 }

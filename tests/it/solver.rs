@@ -471,11 +471,9 @@ fn a_section_too_short_for_its_monitored_zone_is_an_error_not_an_empty_table() {
     )
     .unwrap();
     let out = run_case(&case, None).unwrap();
-    assert!(!out.summary["sleepers"].as_array().unwrap().is_empty());
+    assert!(!out.summary.sleepers.is_empty());
     // A sleeper under a 107.5 kN wheel carries a good part of it.
-    let pad = out.summary["max"]["pad_force_kn"]["value"]
-        .as_f64()
-        .unwrap();
+    let pad = out.summary.max.pad_force_kn.as_ref().unwrap().value;
     assert!(pad > 0.3 * 107.5 && pad < 107.5, "{pad}");
 }
 

@@ -17,6 +17,7 @@
 //! | [`moving_load`] | steady-state constant load moving on an infinite beam on a damped Winkler foundation | residues at the roots of the characteristic polynomial (Fourier transform in the moving frame) |
 //! | [`passing`] | sleeper- and element-passing frequencies, local shear and bending compliance of an element | closed forms |
 //! | [`reference`](mod@reference) | the seed's Table 3 track data as these structs | data |
+//! | [`problems`] | the canonical problems the tests and benchmarks share, with their reference values | data |
 //!
 //! ## Beam equations (used throughout)
 //!
@@ -67,6 +68,7 @@ pub mod dynamic_stiffness;
 pub mod moving_load;
 pub mod passing;
 pub mod pinned_pinned;
+pub mod problems;
 pub mod receptance;
 pub mod reference;
 pub mod winkler;

@@ -33,12 +33,12 @@ use crate::contact::profile::resolve_profile;
 use crate::embedded::{Kind, path_in, resolve_in};
 use crate::frame::Rail;
 use crate::solver::curve::TrackGeometry;
-use crate::solver::full::{ContactModels, FullSpec, FullVehicle};
+use crate::solver::full::ContactModels;
 use crate::solver::irregularity::Component;
 use crate::solver::moving_track::MovingTrack;
+use crate::solver::problem::{FullOptions, Irregularity, RunSpec, TrackRef, VerticalOptions};
 use crate::solver::scheme::Newmark;
-use crate::solver::vehicle_input::{MovingForce, VehicleDynamics, VehicleInput};
-use crate::solver::vertical::{Irregularity, RunSpec};
+use crate::solver::vehicle::{MovingForce, VehicleInput, VehicleModel};
 use crate::standards::layout::{Layout, LayoutError, is_pattern};
 use crate::track::{Subsystem, TrackModel, TrackOptions, TrackParams};
 use crate::units::{Force, Length};
@@ -292,7 +292,7 @@ fn monitored_zone(model: &TrackModel, margin: f64, why: &str) -> Result<(f64, f6
     .into())
 }
 
-/// How a case runs: the method with its vehicle, contact and settings.
+/// How a case runs: the method with its vehicle, contact and own options.
 // One per case, built once and never moved in a loop: no box needed.
 #[allow(clippy::large_enum_variant)]
 pub enum Method {
@@ -301,17 +301,17 @@ pub enum Method {
     Vertical {
         /// What runs over the track.
         input: VehicleInput,
-        /// The run settings.
-        spec: RunSpec,
+        /// The contact law and Hertz constants.
+        options: VerticalOptions,
     },
     /// The full 3D method: profile contact with FASTSIM.
     Full {
         /// The vehicle.
-        vehicle: FullVehicle,
+        vehicle: VehicleModel,
         /// The wheel-rail contact.
         contact: ContactModels,
-        /// The run settings.
-        spec: FullSpec,
+        /// The geometry, alignment and initial offset.
+        options: FullOptions,
     },
 }
 
@@ -325,6 +325,8 @@ pub struct CaseSetup {
     pub model: TrackModel,
     /// The moving-track baseline, when the case asks for it.
     pub moving: Option<MovingTrack>,
+    /// The run settings both methods share.
+    pub spec: RunSpec,
     /// The method.
     pub method: Method,
     /// The vehicle's name for reports.
@@ -369,9 +371,9 @@ fn vertical_input(
     }
     let vsrc = resolve_in(Kind::Vehicle, &case.vehicle, base)?;
     let v = Vehicle::from_yaml(&vsrc.text, &vsrc.origin)?;
-    let sys = v.assemble(Mode::Vertical)?;
-    let n = sys.wheelsets.len();
-    Ok((VehicleInput::Dynamic(VehicleDynamics::from_system(sys)), n))
+    let model = VehicleModel::new(&v, Mode::Vertical)?;
+    let n = model.wheelsets.len();
+    Ok((VehicleInput::Dynamic(model), n))
 }
 
 /// A wheel or rail profile argument: a file relative to `base`, else a
@@ -396,7 +398,7 @@ fn full_vehicle(
     case: &CaseFile,
     params: &TrackParams,
     base: Option<&Path>,
-) -> Result<(FullVehicle, ContactModels), CaseError> {
+) -> Result<(VehicleModel, ContactModels), CaseError> {
     if case.vehicle.starts_with("load:") {
         return Err(ConfigError::new(
             "case",
@@ -407,7 +409,7 @@ fn full_vehicle(
     }
     let vsrc = resolve_in(Kind::Vehicle, &case.vehicle, base)?;
     let vehicle = Vehicle::from_yaml(&vsrc.text, &vsrc.origin)?;
-    let fv = FullVehicle::new(&vehicle)?;
+    let fv = VehicleModel::new(&vehicle, Mode::Full)?;
     let wheel = profile(&case.wheel_profile, ProfileKind::Wheel, base)?;
     let rail = profile(&case.rail_profile, ProfileKind::Rail, base)?;
     let contact = ContactModels::on_track(&fv, &wheel, &rail, params, case.friction)?;
@@ -419,8 +421,8 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
     let mode = case.mode();
     let tsrc = resolve_in(Kind::Track, &case.track, base)?;
     let params = TrackParams::from_yaml(&tsrc.text, &tsrc.origin)?;
-    let options = track_options(case, &params, subsystem(mode), base)?;
-    let model = TrackModel::new(&params, &options)?;
+    let options_track = track_options(case, &params, subsystem(mode), base)?;
+    let model = TrackModel::new(&params, &options_track)?;
     // The vehicle: what the method needs of it, and each wheel's offset, rail
     // and wheelset.
     let (vehicle, wheels, vehicle_name) = match mode {
@@ -451,7 +453,7 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
         Vehicles::Vertical(..) => wheels.iter().map(|w| w.0).collect(),
         Vehicles::Full(fv, _) => fv.wheelsets.iter().map(|w| w.x).collect(),
     };
-    let end_zone = monitor_margin(mode, &params, options.ballast_stiffness, &wheel_x);
+    let end_zone = monitor_margin(mode, &params, options_track.ballast_stiffness, &wheel_x);
     let zone = monitored_zone(&model, end_zone, margin_reason(mode))?;
     let (x0, x1) = model.rail_range();
     let xmax = wheel_x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -479,6 +481,17 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
     let output_every = ((case.outputs.interval.0 / case.dt.0) + 1e-9)
         .floor()
         .max(1.0) as usize;
+    let spec = RunSpec {
+        speed: case.speed.0,
+        dt: case.dt.0,
+        scheme: Newmark::AVERAGE_ACCELERATION,
+        start_x,
+        end_x,
+        duration: case.duration.map_or(0.0, |d| d.0),
+        monitor: zone,
+        output_every,
+        irregularity: vertical_irregularity,
+    };
     let (method, moving) = match vehicle {
         Vehicles::Vertical(input, wheelsets) => {
             let hertz_constants = match &input {
@@ -491,25 +504,18 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
                     .collect::<Result<Vec<_>, _>>()?,
                 VehicleInput::MovingForces { .. } => Vec::new(),
             };
-            let spec = RunSpec {
-                speed: case.speed.0,
-                dt: case.dt.0,
-                scheme: Newmark::AVERAGE_ACCELERATION,
+            let options = VerticalOptions {
                 contact: case.contact,
                 hertz_constants,
-                start_x,
-                end_x,
-                duration: case.duration.map_or(0.0, |d| d.0),
-                monitor: zone,
-                output_every,
-                irregularity: vertical_irregularity,
                 energy: false,
             };
             let moving = match case.track_model {
                 TrackModelKind::Flexible => None,
-                TrackModelKind::Moving => Some(MovingTrack::new(&params, &options, wheelsets)?),
+                TrackModelKind::Moving => {
+                    Some(MovingTrack::new(&params, &options_track, wheelsets)?)
+                }
             };
-            (Method::Vertical { input, spec }, moving)
+            (Method::Vertical { input, options }, moving)
         }
         Vehicles::Full(vehicle, contact) => {
             let lateral_irregularity = irregularity(
@@ -520,16 +526,8 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
                 extent,
                 base,
             )?;
-            let spec = FullSpec {
-                speed: case.speed.0,
-                dt: case.dt.0,
-                scheme: Newmark::AVERAGE_ACCELERATION,
-                start_x,
-                end_x,
-                monitor: zone,
-                output_every,
+            let options = FullOptions {
                 geometry,
-                irregularity: vertical_irregularity,
                 lateral_irregularity,
                 initial_offset: case.initial_offset.map_or(0.0, |l| l.0),
             };
@@ -537,7 +535,7 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
                 TrackModelKind::Flexible => None,
                 TrackModelKind::Moving => Some(MovingTrack::new_full(
                     &params,
-                    &options,
+                    &options_track,
                     vehicle.wheelsets.len(),
                 )?),
             };
@@ -545,7 +543,7 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
                 Method::Full {
                     vehicle,
                     contact,
-                    spec,
+                    options,
                 },
                 moving,
             )
@@ -553,9 +551,10 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
     };
     Ok(CaseSetup {
         params,
-        options,
+        options: options_track,
         model,
         moving,
+        spec,
         method,
         vehicle_name,
         wheels,
@@ -569,7 +568,18 @@ pub fn build(case: &CaseFile, base: Option<&Path>) -> Result<CaseSetup, CaseErro
 /// The vehicle of either mode while the case is built.
 enum Vehicles {
     Vertical(VehicleInput, usize),
-    Full(FullVehicle, ContactModels),
+    Full(VehicleModel, ContactModels),
+}
+
+impl CaseSetup {
+    /// The track the run uses: the moving-track baseline when the case asks
+    /// for it, else the flexible track.
+    pub fn track(&self) -> TrackRef<'_> {
+        match &self.moving {
+            Some(m) => TrackRef::Moving(m),
+            None => TrackRef::Flexible(&self.model),
+        }
+    }
 }
 
 /// What a stability (hunting) check runs: the full vehicle, its contact on
@@ -577,7 +587,7 @@ enum Vehicles {
 /// rigid track before it; its static state is the start).
 pub struct StabilitySetup {
     /// The vehicle in full mode.
-    pub vehicle: FullVehicle,
+    pub vehicle: VehicleModel,
     /// The wheel-rail contact.
     pub contact: ContactModels,
     /// The track model.
@@ -593,7 +603,7 @@ pub fn stability_setup(
     rail: &crate::contact::Profile,
     friction: f64,
 ) -> Result<StabilitySetup, CaseError> {
-    let fv = FullVehicle::new(vehicle)?;
+    let fv = VehicleModel::new(vehicle, Mode::Full)?;
     let contact = ContactModels::on_track(&fv, wheel, rail, params, friction)?;
     let mut o = TrackOptions::defaults(params);
     o.subsystem = Subsystem::Full;

@@ -18,8 +18,9 @@
 
 use super::CaseError;
 use super::run::CaseOutput;
-use super::summary::CaseSummary;
+use super::summary::{CaseSummary, per_si};
 use crate::frame::Rail;
+use crate::quantity::Quantity;
 use crate::table::{TableError, write_parquet};
 use polars::prelude::*;
 use std::path::Path;
@@ -55,14 +56,37 @@ pub fn read_summary(dir: &Path) -> Result<CaseSummary, SummaryError> {
     serde_json::from_str(&text).map_err(|e| err(e.to_string()))
 }
 
+/// The columns of the recorded wheel quantities in `wheels.parquet`, in
+/// file order.
+const WHEEL_COLUMNS: [(Quantity, &str); 3] = [
+    (Quantity::WheelRailForce, "contact_force_kn"),
+    (Quantity::LateralForce, "lateral_force_kn"),
+    (Quantity::DerailmentQuotient, "y_over_q"),
+];
+
+/// The columns of the recorded sleeper quantities in `sleepers.parquet`,
+/// in file order.
+const SLEEPER_COLUMNS: [(Quantity, &str); 6] = [
+    (Quantity::PadForce, "pad_force_kn"),
+    (Quantity::BallastForce, "ballast_force_kn"),
+    (Quantity::RailFootStress, "rail_foot_stress_mpa"),
+    (Quantity::LateralPadForce, "lateral_pad_force_kn"),
+    (Quantity::LateralBallastForce, "lateral_ballast_force_kn"),
+    (Quantity::RailLateralStress, "rail_lateral_stress_mpa"),
+];
+
 impl CaseOutput {
     /// The wheel time histories as a tidy table (see the module docs).
     pub fn wheel_table(&self) -> PolarsResult<DataFrame> {
         let h = &self.result.history;
+        let channels = &self.result.channels;
+        let columns: Vec<(Quantity, &str)> = WHEEL_COLUMNS
+            .into_iter()
+            .filter(|(q, _)| channels.has(*q))
+            .collect();
         let (x0, v) = self.kinematics;
-        let (mut t, mut w, mut ws, mut r, mut x, mut q) =
-            (vec![], vec![], vec![], vec![], vec![], vec![]);
-        let (mut yl, mut yq) = (vec![], vec![]);
+        let (mut t, mut w, mut ws, mut r, mut x) = (vec![], vec![], vec![], vec![], vec![]);
+        let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
         for (k, &ti) in h.time.iter().enumerate() {
             for (c, &(xo, rail, set)) in self.wheels.iter().enumerate() {
                 t.push(ti);
@@ -70,19 +94,15 @@ impl CaseOutput {
                 ws.push(set as u32);
                 r.push(self.geometry.rail_label(rail));
                 x.push(x0 + v * ti + xo);
-                let qv = h.wheel_force[c][k];
-                q.push(qv * 1e-3);
-                if let Some(f) = &self.full {
-                    let y = f.history.y[c][k];
-                    yl.push(y * 1e-3);
-                    yq.push(if qv > 1e3 { y / qv } else { 0.0 });
+                for ((q, _), list) in columns.iter().zip(&mut values) {
+                    list.push(h.wheel_value(*q, c, k) * per_si(*q));
                 }
             }
         }
-        let mut df = df!("time_s" => t, "wheel" => w, "wheelset" => ws, "rail" => r, "position_m" => x, "contact_force_kn" => q)?;
-        if self.full.is_some() {
-            df.with_column(Column::new("lateral_force_kn".into(), yl))?;
-            df.with_column(Column::new("y_over_q".into(), yq))?;
+        let mut df =
+            df!("time_s" => t, "wheel" => w, "wheelset" => ws, "rail" => r, "position_m" => x)?;
+        for ((_, name), list) in columns.iter().zip(values) {
+            df.with_column(Column::new((*name).into(), list))?;
         }
         Ok(df)
     }
@@ -91,9 +111,13 @@ impl CaseOutput {
     pub fn sleeper_table(&self) -> PolarsResult<DataFrame> {
         let spacing = self.spacing;
         let h = &self.result.history;
-        let (mut t, mut s, mut x, mut r, mut pad, mut bal, mut st) =
-            (vec![], vec![], vec![], vec![], vec![], vec![], vec![]);
-        let (mut lp, mut lb, mut ls) = (vec![], vec![], vec![]);
+        let channels = &self.result.channels;
+        let columns: Vec<(Quantity, &str)> = SLEEPER_COLUMNS
+            .into_iter()
+            .filter(|(q, _)| channels.has(*q))
+            .collect();
+        let (mut t, mut s, mut x, mut r) = (vec![], vec![], vec![], vec![]);
+        let mut values: Vec<Vec<f64>> = vec![Vec::new(); columns.len()];
         for (k, &ti) in h.time.iter().enumerate() {
             for (j, &i) in h.sleepers.iter().enumerate() {
                 for rail in Rail::BOTH {
@@ -102,24 +126,15 @@ impl CaseOutput {
                     s.push(i as u32);
                     x.push(i as f64 * spacing);
                     r.push(self.geometry.rail_label(rail));
-                    pad.push(h.pad[j][ri][k] * 1e-3);
-                    bal.push(h.ballast[j][ri][k] * 1e-3);
-                    st.push(h.foot_stress[j][ri][k] * 1e-6);
-                    if let Some(f) = &self.full {
-                        let fh = &f.history;
-                        lp.push(fh.lateral_pad[j][ri][k] * 1e-3);
-                        lb.push(fh.lateral_ballast[j][ri][k] * 1e-3);
-                        ls.push(fh.lateral_stress[j][ri][k] * 1e-6);
+                    for ((q, _), list) in columns.iter().zip(&mut values) {
+                        list.push(h.sleeper(*q)[j][ri][k] * per_si(*q));
                     }
                 }
             }
         }
-        let mut df = df!("time_s" => t, "sleeper" => s, "position_m" => x, "rail" => r,
-            "pad_force_kn" => pad, "ballast_force_kn" => bal, "rail_foot_stress_mpa" => st)?;
-        if self.full.is_some() {
-            df.with_column(Column::new("lateral_pad_force_kn".into(), lp))?;
-            df.with_column(Column::new("lateral_ballast_force_kn".into(), lb))?;
-            df.with_column(Column::new("rail_lateral_stress_mpa".into(), ls))?;
+        let mut df = df!("time_s" => t, "sleeper" => s, "position_m" => x, "rail" => r)?;
+        for ((_, name), list) in columns.iter().zip(values) {
+            df.with_column(Column::new((*name).into(), list))?;
         }
         Ok(df)
     }

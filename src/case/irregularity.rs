@@ -13,7 +13,7 @@
 //! positive; alignment: positive to the right).
 
 use crate::config::ConfigError;
-use crate::solver::vertical::Irregularity;
+use crate::solver::problem::Irregularity;
 use std::path::Path;
 
 /// Reads an irregularity CSV: `position_m` and `vertical_mm` (both rails) or

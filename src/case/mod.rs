@@ -54,8 +54,8 @@ use crate::config::{Checker, ConfigError, parse_yaml};
 use crate::embedded;
 use crate::solver::contact_law::ContactLaw;
 use crate::solver::curve::{CurveDirection, TrackGeometry};
+use crate::solver::error::{DT_RANGE, SolverError};
 use crate::solver::irregularity::SyntheticIrregularity;
-use crate::solver::vertical::SolverError;
 use crate::table::TableError;
 use crate::units::{Length, Speed, Stiffness, Time};
 use serde::{Deserialize, Serialize};
@@ -339,7 +339,7 @@ impl CaseFile {
                 "a zero-speed run needs a duration (e.g. duration: 0.2 s)",
             );
         }
-        c.in_range("dt", self.dt.0, 1e-7, 1e-3, "s");
+        c.in_range("dt", self.dt.0, DT_RANGE.min, DT_RANGE.max, "s");
         if let Some(k) = self.ballast_stiffness {
             c.positive("ballast_stiffness", k.0, "N/m");
         }

@@ -12,8 +12,7 @@ use super::build::CaseSetup;
 use super::{CaseFile, SimMode};
 use crate::frame::Rail;
 use crate::quantity::Quantity;
-use crate::solver::full::{FullMaxima, FullResult};
-use crate::solver::vertical::{Extreme, RunResult};
+use crate::solver::record::RunResult;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// The summary of one case.
@@ -249,67 +248,53 @@ mod optional_pair {
 }
 
 impl CaseSummary {
-    /// The summary of a finished run of `case` set up as `setup`.
-    pub(super) fn new(
-        case: &CaseFile,
-        setup: &CaseSetup,
-        result: &RunResult,
-        full: Option<&FullResult>,
-    ) -> CaseSummary {
+    /// The summary of a finished run of `case` set up as `setup`: the
+    /// quantities the run recorded, each in the unit of its field name.
+    pub(super) fn new(case: &CaseFile, setup: &CaseSetup, result: &RunResult) -> CaseSummary {
+        use Quantity::*;
         let geometry = &setup.geometry;
-        let ws_of: Vec<usize> = setup.wheels.iter().map(|w| w.2).collect();
-        let extreme = |e: &Extreme, q: Quantity| -> Option<ExtremeSummary> {
-            let rail = e.rail?;
+        // `None`: not recorded; `Some(None)`: recorded, never offered.
+        let extreme = |q: Quantity| -> Option<Option<ExtremeSummary>> {
+            let e = result.maxima.get(q)?;
+            let Some(rail) = e.rail else {
+                return Some(None);
+            };
             let wheel = q.of_wheel();
-            Some(ExtremeSummary {
+            Some(Some(ExtremeSummary {
                 position_m: e.x,
                 rail: geometry.rail_label(rail).to_string(),
                 sleeper: (!wheel).then_some(e.index),
                 time_s: e.time,
                 value: e.value * per_si(q),
                 wheel: wheel.then_some(e.index),
-                wheelset: wheel.then(|| ws_of[e.index]),
-            })
+                wheelset: wheel.then(|| setup.wheels[e.index].2),
+            }))
         };
-        let m = &result.maxima;
-        let fm = full.map(|f| &f.maxima);
-        let lateral =
-            |pick: fn(&FullMaxima) -> &Extreme, q: Quantity| fm.map(|fm| extreme(pick(fm), q));
         let max = MaxSummary {
-            ballast_force_kn: extreme(&m.ballast_force, Quantity::BallastForce),
-            lateral_ballast_force_kn: lateral(
-                |m| &m.lateral_ballast_force,
-                Quantity::LateralBallastForce,
-            ),
-            lateral_force_kn: lateral(|m| &m.lateral_force, Quantity::LateralForce),
-            lateral_pad_force_kn: lateral(|m| &m.lateral_pad_force, Quantity::LateralPadForce),
-            pad_force_kn: extreme(&m.pad_force, Quantity::PadForce),
-            rail_foot_stress_mpa: extreme(&m.rail_foot_stress, Quantity::RailFootStress),
-            rail_lateral_stress_mpa: lateral(
-                |m| &m.rail_lateral_stress,
-                Quantity::RailLateralStress,
-            ),
-            wheel_rail_force_kn: extreme(&m.wheel_rail_force, Quantity::WheelRailForce),
-            y_over_q: lateral(|m| &m.y_over_q, Quantity::DerailmentQuotient),
+            ballast_force_kn: extreme(BallastForce).flatten(),
+            lateral_ballast_force_kn: extreme(LateralBallastForce),
+            lateral_force_kn: extreme(LateralForce),
+            lateral_pad_force_kn: extreme(LateralPadForce),
+            pad_force_kn: extreme(PadForce).flatten(),
+            rail_foot_stress_mpa: extreme(RailFootStress).flatten(),
+            rail_lateral_stress_mpa: extreme(RailLateralStress),
+            wheel_rail_force_kn: extreme(WheelRailForce).flatten(),
+            y_over_q: extreme(DerailmentQuotient),
         };
         let sleepers = result
             .sleepers
             .iter()
-            .enumerate()
-            .map(|(j, s)| {
-                let f = full.map(|f| &f.sleepers[j]);
-                let scaled = |v: [f64; 2], q: Quantity| v.map(|v| v * per_si(q));
+            .map(|s| {
+                let max = |q: Quantity| s.get(q).map(|v| v.map(|v| v * per_si(q)));
+                let nan = [f64::NAN; 2];
                 SleeperSummary {
                     index: s.index,
-                    max_ballast_force_kn: scaled(s.ballast, Quantity::BallastForce),
-                    max_lateral_ballast_force_kn: f
-                        .map(|f| scaled(f.lateral_ballast, Quantity::LateralBallastForce)),
-                    max_lateral_pad_force_kn: f
-                        .map(|f| scaled(f.lateral_pad, Quantity::LateralPadForce)),
-                    max_pad_force_kn: scaled(s.pad, Quantity::PadForce),
-                    max_rail_foot_stress_mpa: scaled(s.foot_stress, Quantity::RailFootStress),
-                    max_rail_lateral_stress_mpa: f
-                        .map(|f| scaled(f.lateral_stress, Quantity::RailLateralStress)),
+                    max_ballast_force_kn: max(BallastForce).unwrap_or(nan),
+                    max_lateral_ballast_force_kn: max(LateralBallastForce),
+                    max_lateral_pad_force_kn: max(LateralPadForce),
+                    max_pad_force_kn: max(PadForce).unwrap_or(nan),
+                    max_rail_foot_stress_mpa: max(RailFootStress).unwrap_or(nan),
+                    max_rail_lateral_stress_mpa: max(RailLateralStress),
                     position_m: s.x,
                 }
             })

@@ -206,8 +206,14 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
     case.validate("simulate")?;
     let out = run_case(&case, base.as_deref())?;
     out.write(&args.out, case.outputs.histories)?;
+    print_case(&case, &out.summary);
+    println!("  written to {}", args.out.display());
+    Ok(Verdict::Pass)
+}
+
+/// Prints what a case found: the run, the curve, the maxima it recorded.
+fn print_case(case: &voidtrack::case::CaseFile, s: &voidtrack::case::CaseSummary) {
     use voidtrack::case::summary::ExtremeSummary as Extreme;
-    let s = &out.summary;
     let m = &s.max;
     // A case without a name is called after its vehicle and speed: print that once.
     let named = case
@@ -271,8 +277,6 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
         lateral(&m.rail_lateral_stress_mpa),
         "MPa",
     );
-    println!("  written to {}", args.out.display());
-    Ok(Verdict::Pass)
 }
 
 /// The name of a track model as the summary writes it.

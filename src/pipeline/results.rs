@@ -178,33 +178,14 @@ pub fn case_frame(
     )
 }
 
-/// One monitored sleeper: index, position and the per-rail maxima of each
-/// quantity (SI).
-type SleeperValues = (usize, f64, Vec<(Measure, [f64; 2])>);
-
 /// The maxima of a finished case: over the zone, per sleeper and rail, and
-/// per rail.
+/// per rail, of each quantity the run recorded.
 fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
     let r = &out.result;
     let label = |rail: Rail| out.geometry.rail_label(rail);
     let mut rows = Vec::new();
-    let mut zone = vec![
-        (Measure::WheelRailForce, r.maxima.wheel_rail_force),
-        (Measure::PadForce, r.maxima.pad_force),
-        (Measure::BallastForce, r.maxima.ballast_force),
-        (Measure::RailFootStress, r.maxima.rail_foot_stress),
-    ];
-    if let Some(f) = &out.full {
-        let m = &f.maxima;
-        zone.extend([
-            (Measure::DerailmentQuotient, m.y_over_q),
-            (Measure::LateralForce, m.lateral_force),
-            (Measure::LateralPadForce, m.lateral_pad_force),
-            (Measure::LateralBallastForce, m.lateral_ballast_force),
-            (Measure::RailLateralStress, m.rail_lateral_stress),
-        ]);
-    }
-    for (m, e) in zone {
+    for &m in r.quantities() {
+        let Some(e) = r.maxima.get(m) else { continue };
         let Some(rail) = e.rail else { continue };
         let wheel = m.of_wheel();
         rows.push(MaxRow {
@@ -224,31 +205,8 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
             gap_mm: None,
         });
     }
-    // Per sleeper (index, position, per-rail maxima of each quantity, SI).
-    let mut per_sleeper: Vec<SleeperValues> = r
-        .sleepers
-        .iter()
-        .map(|s| {
-            (
-                s.index,
-                s.x,
-                vec![
-                    (Measure::PadForce, s.pad),
-                    (Measure::BallastForce, s.ballast),
-                    (Measure::RailFootStress, s.foot_stress),
-                ],
-            )
-        })
-        .collect();
-    if let Some(f) = &out.full {
-        for (row, s) in per_sleeper.iter_mut().zip(&f.sleepers) {
-            row.2.extend([
-                (Measure::LateralPadForce, s.lateral_pad),
-                (Measure::LateralBallastForce, s.lateral_ballast),
-                (Measure::RailLateralStress, s.lateral_stress),
-            ]);
-        }
-    }
+    let (wheel_quantities, sleeper_quantities): (Vec<Measure>, Vec<Measure>) =
+        r.quantities().iter().partition(|m| m.of_wheel());
     // Per rail: (measure, rail) -> the largest row so far.
     let mut per_rail: Vec<MaxRow> = Vec::new();
     let mut offer = |row: MaxRow| match per_rail
@@ -259,21 +217,22 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
         Some(_) => {}
         None => per_rail.push(row),
     };
-    for (index, x, values) in &per_sleeper {
+    // Per sleeper and rail, with the void gap under that sleeper end.
+    for s in &r.sleepers {
         for rail in Rail::BOTH {
             let k = rail.index();
-            let gap = out.summary.gap_mm(*index)[k];
-            for (m, v) in values {
+            let gap = out.summary.gap_mm(s.index)[k];
+            for &m in &sleeper_quantities {
                 let row = MaxRow {
                     scope: "sleeper",
-                    measure: Some(*m),
-                    value: v[k] / m.si_per_unit(),
-                    sleeper: Some(*index as u32),
+                    measure: Some(m),
+                    value: s[m][k] / m.si_per_unit(),
+                    sleeper: Some(s.index as u32),
                     wheel: None,
                     wheelset: None,
                     rail: Some(label(rail)),
                     time_s: None,
-                    position_m: Some(*x),
+                    position_m: Some(s.x),
                     gap_mm: Some(gap),
                 };
                 offer(MaxRow {
@@ -287,41 +246,30 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
     }
     // Wheels: the history samples while the wheel is in the monitored zone.
     let [z0, z1] = out.summary.monitored_zone_m;
-    {
-        let h = &r.history;
-        let (x0, v) = out.kinematics;
-        for (c, &(xo, rail, set)) in out.wheels.iter().enumerate() {
-            let Some(q) = h.wheel_force.get(c) else {
+    let h = &r.history;
+    let (x0, v) = out.kinematics;
+    for (c, &(xo, rail, set)) in out.wheels.iter().enumerate() {
+        for (k, &t) in h.time.iter().enumerate() {
+            let x = x0 + v * t + xo;
+            if x < z0 || x > z1 {
                 continue;
-            };
-            let y = out.full.as_ref().and_then(|f| f.history.y.get(c));
-            for (k, &t) in h.time.iter().enumerate() {
-                let x = x0 + v * t + xo;
-                if x < z0 || x > z1 {
+            }
+            for &m in &wheel_quantities {
+                let Some(val) = h.max_value(m, c, k) else {
                     continue;
-                }
-                let Some(&qk) = q.get(k) else { continue };
-                let mut values = vec![(Measure::WheelRailForce, qk)];
-                if let Some(&yk) = y.and_then(|y| y.get(k)) {
-                    values.push((Measure::LateralForce, yk.abs()));
-                    if qk > 1e3 {
-                        values.push((Measure::DerailmentQuotient, yk / qk));
-                    }
-                }
-                for (m, val) in values {
-                    offer(MaxRow {
-                        scope: "rail",
-                        measure: Some(m),
-                        value: val / m.si_per_unit(),
-                        sleeper: None,
-                        wheel: Some(c as u32),
-                        wheelset: Some(set as u32),
-                        rail: Some(label(rail)),
-                        time_s: Some(t),
-                        position_m: Some(x),
-                        gap_mm: None,
-                    });
-                }
+                };
+                offer(MaxRow {
+                    scope: "rail",
+                    measure: Some(m),
+                    value: val / m.si_per_unit(),
+                    sleeper: None,
+                    wheel: Some(c as u32),
+                    wheelset: Some(set as u32),
+                    rail: Some(label(rail)),
+                    time_s: Some(t),
+                    position_m: Some(x),
+                    gap_mm: None,
+                });
             }
         }
     }

@@ -28,7 +28,7 @@
 //! profile and the same alignment on both rails (no cross-level or gauge
 //! variation).
 
-use super::vertical::Irregularity;
+use super::problem::Irregularity;
 use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 

@@ -10,10 +10,11 @@
 //! on new S1002/60E1 1:40 profiles settles into a small limit cycle, because
 //! the profile pair's equivalent conicity falls with the amplitude.
 
-use super::curve::TrackGeometry;
-use super::full::{ContactModels, FullSimulation, FullSpec, FullTrack, FullVehicle, track_layout};
-use super::scheme::Newmark;
-use super::vertical::SolverError;
+use super::error::SolverError;
+use super::full::{ContactModels, FullMethod, track_layout};
+use super::problem::{FullOptions, RunSpec, TrackRef};
+use super::record::Method;
+use super::vehicle::VehicleModel;
 use crate::contact::geometry::{
     GeometryConfig, WheelsetGeometry, WheelsetLayout, equivalent_conicity,
 };
@@ -34,7 +35,7 @@ pub struct StabilityRun {
 /// Runs the offset test at `speed` (m/s). `track` is only used for its
 /// static state: the run stays on the rigid track before it.
 pub fn offset_test(
-    vehicle: &FullVehicle,
+    vehicle: &VehicleModel,
     contact: &ContactModels,
     track: &TrackModel,
     speed: f64,
@@ -43,20 +44,15 @@ pub fn offset_test(
     let offset = 0.003;
     let (x0, _) = track.rail_range();
     let start = x0 - 20.0 - speed * duration;
-    let spec = FullSpec {
-        speed,
-        dt: 1e-4,
-        scheme: Newmark::AVERAGE_ACCELERATION,
-        start_x: start,
-        end_x: start + speed * duration,
-        monitor: (f64::NEG_INFINITY, f64::INFINITY),
+    let spec = RunSpec {
         output_every: 10,
-        geometry: TrackGeometry::tangent(1.5),
-        irregularity: None,
-        lateral_irregularity: None,
-        initial_offset: offset,
+        ..RunSpec::new(speed, 1e-4, start, start + speed * duration)
     };
-    let res = FullSimulation::new(FullTrack::Flexible(track), vehicle, contact, spec)?.run()?;
+    let options = FullOptions {
+        initial_offset: offset,
+        ..FullOptions::tangent(1.5)
+    };
+    let res = FullMethod::new(TrackRef::Flexible(track), vehicle, contact, spec, options)?.run()?;
     let h = &res.history;
     let n = h.time.len();
     let tail = n - n / 5;
@@ -71,12 +67,11 @@ pub fn offset_test(
         stable: residual < 0.05 * offset,
     })
 }
-
 /// The critical speed (m/s) between `low` and `high` (m/s) to within
 /// `tolerance` (m/s), with the runs made. `Ok(None)` when `low` is already
 /// unstable or `high` still stable.
 pub fn critical_speed(
-    vehicle: &FullVehicle,
+    vehicle: &VehicleModel,
     contact: &ContactModels,
     track: &TrackModel,
     low: f64,
@@ -109,7 +104,7 @@ pub fn critical_speed(
 /// amplitude (m) of a wheelset of `vehicle`'s first wheel radius on the
 /// track `params`, from the rigid-wheelset contact table over ±12 mm.
 pub fn equivalent_conicities(
-    vehicle: &FullVehicle,
+    vehicle: &VehicleModel,
     wheel: &Profile,
     rail: &Profile,
     params: &TrackParams,

@@ -2,45 +2,37 @@
 //! physics: steady curving balance, symmetry, stability, the contact module
 //! used as is, the seed's curved findings.
 
-use voidtrack::case::{CaseFile, run_case};
+use voidtrack::analytic::problems::{balance_speed, seed_track, track_options};
+use voidtrack::case::{CaseFile, DEFAULT_FRICTION, run_case};
 use voidtrack::contact::fastsim::{Creepage, TangentialPatch, fastsim};
-use voidtrack::contact::geometry::TrackLayout;
 use voidtrack::contact::{rail60e1, s1002};
-use voidtrack::embedded::{Kind, resolve};
 use voidtrack::frame::{GRAVITY, Rail};
+use voidtrack::quantity::Quantity;
 use voidtrack::solver::curve::{CurveDirection, TrackGeometry};
-use voidtrack::solver::full::{
-    ContactModels, FullResult, FullSimulation, FullSpec, FullTrack, FullVehicle,
-};
-use voidtrack::solver::scheme::Newmark;
-use voidtrack::track::{Subsystem, TrackModel, TrackOptions, TrackParams};
-use voidtrack::vehicle::Vehicle;
+use voidtrack::solver::full::{ContactModels, FullMethod};
+use voidtrack::solver::record::SleeperMaxima;
+use voidtrack::solver::vehicle::VehicleModel;
+use voidtrack::solver::{FullOptions, Method, RunResult, RunSpec, TrackRef};
+use voidtrack::track::{Subsystem, TrackModel, TrackParams};
+use voidtrack::vehicle::{Mode, Vehicle};
 
 struct Setup {
     params: TrackParams,
     model: TrackModel,
-    vehicle: FullVehicle,
+    vehicle: VehicleModel,
     contact: ContactModels,
 }
 
 fn setup() -> Setup {
-    let src = resolve(Kind::Track, "ballasted-60e1").unwrap();
-    let params = TrackParams::from_yaml(&src.text, &src.origin).unwrap();
-    let mut o = TrackOptions::defaults(&params);
-    o.subsystem = Subsystem::Full;
-    let model = TrackModel::new(&params, &o).unwrap();
-    let vehicle = FullVehicle::new(&Vehicle::resolve("class91").unwrap()).unwrap();
-    let layout = TrackLayout {
-        inclination: params.rail.inclination.0,
-        ..TrackLayout::default()
-    };
-    let contact = ContactModels::new(
+    let params = seed_track();
+    let model = TrackModel::new(&params, &track_options(&params, Subsystem::Full, &[])).unwrap();
+    let vehicle = VehicleModel::new(&Vehicle::resolve("class91").unwrap(), Mode::Full).unwrap();
+    let contact = ContactModels::on_track(
         &vehicle,
         &s1002::profile(),
         &rail60e1::profile(),
-        layout,
-        0.3,
-        params.rail.head_height.0,
+        &params,
+        DEFAULT_FRICTION,
     )
     .unwrap();
     Setup {
@@ -59,23 +51,20 @@ fn rigid_run(
     kmh: f64,
     duration: f64,
     offset: f64,
-) -> FullResult {
+) -> RunResult {
     let v = kmh / 3.6;
     let start = -60.0 - v * duration;
-    let spec = FullSpec {
-        speed: v,
-        dt: 1e-4,
-        scheme: Newmark::AVERAGE_ACCELERATION,
-        start_x: start,
-        end_x: start + v * duration,
-        monitor: (f64::NEG_INFINITY, f64::INFINITY),
+    let spec = RunSpec {
         output_every: 10,
+        ..RunSpec::new(v, 1e-4, start, start + v * duration)
+    };
+    let options = FullOptions {
         geometry,
-        irregularity: None,
         lateral_irregularity: None,
         initial_offset: offset,
     };
-    FullSimulation::new(FullTrack::Flexible(&s.model), &s.vehicle, &s.contact, spec)
+    let track = TrackRef::Flexible(&s.model);
+    FullMethod::new(track, &s.vehicle, &s.contact, spec, options)
         .unwrap()
         .run()
         .unwrap()
@@ -97,11 +86,11 @@ fn steady_curving_balances_the_uncompensated_acceleration() {
         .filter(|&k| s.vehicle.dof_kind[k] == voidtrack::vehicle::DofKind::Lateral)
         .map(|k| s.vehicle.mass[(k, k)])
         .sum();
-    let v_balance = ((e / g_rc).asin().tan() * GRAVITY * r).sqrt();
+    let v_balance = balance_speed(r, e, g_rc);
     let geo = TrackGeometry::curve(r, e, CurveDirection::Right, g_rc, 0.0, 0.0);
-    let high_low = |res: &FullResult| -> (f64, f64) {
+    let high_low = |res: &RunResult| -> (f64, f64) {
         (0..8).fold((0.0, 0.0), |(hi, lo), c| {
-            let q = last(&res.history.q[c]);
+            let q = last(&res.history.wheel(Quantity::WheelRailForce)[c]);
             if c % 2 == 0 {
                 (hi + q, lo)
             } else {
@@ -114,8 +103,9 @@ fn steady_curving_balances_the_uncompensated_acceleration() {
         let res = rigid_run(&s, geo, v * 3.6, 0.05, 0.0);
         let h = &res.history;
         // Force of the rails on the wheels along +y: −side · Y (Y on the rail, toward its field side).
+        let y = h.wheel(Quantity::LateralForce);
         let lateral_on_wheels: f64 = (0..8)
-            .map(|c| -Rail::BOTH[c % 2].side() * last(&h.y[c]))
+            .map(|c| -Rail::BOTH[c % 2].side() * last(&y[c]))
             .sum();
         let expect = -mass * geo.lateral_acceleration(0.0, v);
         let (high, low) = high_low(&res);
@@ -165,12 +155,16 @@ fn straight_track_keeps_the_wheelsets_centred_and_symmetric() {
     let s = setup();
     let res = rigid_run(&s, TrackGeometry::tangent(1.5), 161.0, 0.1, 0.0);
     let h = &res.history;
+    let (q, y) = (
+        h.wheel(Quantity::WheelRailForce),
+        h.wheel(Quantity::LateralForce),
+    );
     for w in 0..4 {
         for k in 0..h.time.len() {
-            let (l, r) = (h.q[2 * w][k], h.q[2 * w + 1][k]);
+            let (l, r) = (q[2 * w][k], q[2 * w + 1][k]);
             assert!((l - r).abs() < 1e-6 * l, "Q left {l} right {r}");
             // Net lateral force on the wheelset: the two rails push equally outward.
-            let (yl, yr) = (h.y[2 * w][k], h.y[2 * w + 1][k]);
+            let (yl, yr) = (y[2 * w][k], y[2 * w + 1][k]);
             assert!((yl - yr).abs() < 1e-6 * l, "Y left {yl} right {yr}");
             assert!(h.wheelset_lateral[w][k].abs() < 1e-9);
         }
@@ -203,21 +197,22 @@ fn the_loop_uses_the_contact_module_as_is() {
     // gives the same numbers.
     let s = setup();
     let geo = TrackGeometry::curve(800.0, 0.150, CurveDirection::Right, 1.5, 0.0, 0.0);
-    let spec = FullSpec {
-        speed: 161.0 / 3.6,
-        dt: 1e-4,
-        scheme: Newmark::AVERAGE_ACCELERATION,
-        start_x: -40.0,
-        end_x: -39.0,
+    let spec = RunSpec {
         monitor: (0.0, 1.0),
-        output_every: 1,
-        geometry: geo,
-        irregularity: None,
-        lateral_irregularity: None,
-        initial_offset: 0.0,
+        ..RunSpec::new(161.0 / 3.6, 1e-4, -40.0, -39.0)
     };
-    let sim =
-        FullSimulation::new(FullTrack::Flexible(&s.model), &s.vehicle, &s.contact, spec).unwrap();
+    let options = FullOptions {
+        geometry: geo,
+        ..FullOptions::tangent(1.5)
+    };
+    let sim = FullMethod::new(
+        TrackRef::Flexible(&s.model),
+        &s.vehicle,
+        &s.contact,
+        spec,
+        options,
+    )
+    .unwrap();
     for rec in sim.contact_records() {
         let (st, cands) = s.contact.tables[rec.wheelset]
             .query(rec.rail, &rec.wheelset_pose, &rec.rail_pose)
@@ -257,25 +252,28 @@ fn seed_curved_case_stays_below_nadal_and_voids_raise_track_forces_on_both_rails
     };
     let void = run_case(&case("voids: [{sleeper: 25, gap: 7 mm}]\n"), None).unwrap();
     let nominal = run_case(&case(""), None).unwrap();
-    let (fv, fn_) = (void.full.as_ref().unwrap(), nominal.full.as_ref().unwrap());
+    let (fv, fn_) = (&void.result, &nominal.result);
+    let y_over_q = |r: &RunResult| r.maxima[Quantity::DerailmentQuotient].value;
     println!(
         "Y/Q void {:.3} nominal {:.3}; D {:.0} mm",
-        fv.maxima.y_over_q.value, fn_.maxima.y_over_q.value, void.summary.cant_deficiency_mm
+        y_over_q(fv),
+        y_over_q(fn_),
+        void.summary.cant_deficiency_mm
     );
     assert!(
-        fv.maxima.y_over_q.value < 0.6 && fn_.maxima.y_over_q.value < 0.6,
+        y_over_q(fv) < 0.6 && y_over_q(fn_) < 0.6,
         "well below the Nadal limit 1.2"
     );
     for rail in [0usize, 1] {
         let at =
-            |r: &FullResult, i: usize| r.sleepers.iter().find(|s| s.index == i).unwrap().clone();
-        let rise = |q: fn(&voidtrack::solver::full::FullSleeperMaxima, usize) -> f64| {
+            |r: &RunResult, i: usize| r.sleepers.iter().find(|s| s.index == i).unwrap().clone();
+        let rise = |q: fn(&SleeperMaxima, usize) -> f64| {
             (24..=27).map(|i| q(&at(fv, i), rail)).fold(0.0, f64::max)
                 / (24..=27).map(|i| q(&at(fn_, i), rail)).fold(0.0, f64::max)
                 - 1.0
         };
-        let vertical = rise(|s, r| s.ballast[r]);
-        let lateral = rise(|s, r| s.lateral_ballast[r]);
+        let vertical = rise(|s, r| s[Quantity::BallastForce][r]);
+        let lateral = rise(|s, r| s[Quantity::LateralBallastForce][r]);
         println!(
             "rail {rail}: ballast +{:.1} %, lateral ballast +{:.1} %",
             vertical * 100.0,

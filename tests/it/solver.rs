@@ -1,54 +1,70 @@
 //! The time-domain solver (issue 5) against physics: the static solution,
-//! energy, symmetry, convergence, an independent moving-load solution, and
-//! the seed's qualitative one-void findings.
+//! energy, symmetry, convergence and the scheme's order, an independent
+//! moving-load solution, and the seed's qualitative one-void findings.
 
-use voidtrack::analytic::moving_load::MovingLoadBeam;
-use voidtrack::analytic::{BeamTheory, reference};
-use voidtrack::case::{CaseFile, run_case};
-use voidtrack::embedded::{Kind, resolve};
+use voidtrack::analytic::passing::sleeper_passing_frequency;
+use voidtrack::analytic::problems::{
+    self, DIP, HERTZ_CONSTANT, VOID_GAP, WHEEL_LOAD, seed_track, track_options, wheel_loads,
+};
+use voidtrack::case::{CaseFile, CaseOutput, run_case};
+use voidtrack::embedded::Kind;
 use voidtrack::frame::Rail;
+use voidtrack::quantity::Quantity;
 use voidtrack::solver::contact_law::ContactLaw;
+use voidtrack::solver::moving_track::MovingTrack;
 use voidtrack::solver::scheme::Newmark;
-use voidtrack::solver::vehicle_input::{MovingForce, VehicleDynamics, VehicleInput};
-use voidtrack::solver::vertical::{RunResult, RunSpec, Simulation, SolverError, TrackRef};
-use voidtrack::track::statics::StaticLoad;
-use voidtrack::track::{Subsystem, TrackModel, TrackOptions, TrackParams};
+use voidtrack::solver::vehicle::{MovingForce, VehicleInput, VehicleModel};
+use voidtrack::solver::vertical::VerticalMethod;
+use voidtrack::solver::{
+    Irregularity, Method, RunResult, RunSpec, SolverError, TrackRef, VerticalOptions,
+};
+use voidtrack::track::{Subsystem, TrackModel, TrackParams};
 use voidtrack::vehicle::{Mode, Vehicle};
 
-fn seed_track() -> TrackParams {
-    let src = resolve(Kind::Track, "ballasted-60e1").unwrap();
-    TrackParams::from_yaml(&src.text, &src.origin).unwrap()
-}
-
 fn vertical_model(p: &TrackParams, gaps: &[(usize, f64)]) -> TrackModel {
-    let mut o = TrackOptions::defaults(p);
-    o.subsystem = Subsystem::Vertical;
-    o.gaps = vec![[0.0; 2]; o.sleepers];
-    for &(i, g) in gaps {
-        o.gaps[i] = [g, g];
-    }
-    TrackModel::new(p, &o).unwrap()
+    TrackModel::new(p, &track_options(p, Subsystem::Vertical, gaps)).unwrap()
 }
 
-fn vehicle(name: &str) -> VehicleDynamics {
-    let v = Vehicle::resolve(name).unwrap();
-    VehicleDynamics::from_system(v.assemble(Mode::Vertical).unwrap())
+fn vehicle(name: &str) -> VehicleModel {
+    VehicleModel::new(&Vehicle::resolve(name).unwrap(), Mode::Vertical).unwrap()
 }
 
-fn spec(speed: f64, start_x: f64, end_x: f64, n_wheels: usize) -> RunSpec {
-    RunSpec {
-        speed,
-        dt: 1e-4,
-        scheme: Newmark::AVERAGE_ACCELERATION,
-        contact: ContactLaw::Hertz,
-        hertz_constants: vec![9.63e10; n_wheels],
-        start_x,
-        end_x,
-        duration: 0.0,
-        monitor: (3.0, 29.0),
-        output_every: 1,
-        irregularity: None,
-        energy: false,
+/// A run at `speed` from `start_x` to `end_x` at 0.1 ms, every step sampled,
+/// sleepers from 3 m to 29 m monitored; Hertz contact on `n_wheels` wheels.
+fn spec(speed: f64, start_x: f64, end_x: f64, n_wheels: usize) -> (RunSpec, VerticalOptions) {
+    (
+        RunSpec {
+            monitor: (3.0, 29.0),
+            ..RunSpec::new(speed, 1e-4, start_x, end_x)
+        },
+        VerticalOptions {
+            contact: ContactLaw::Hertz,
+            hertz_constants: vec![HERTZ_CONSTANT; n_wheels],
+            energy: false,
+        },
+    )
+}
+
+/// The run of `input` on `track`.
+fn run(
+    track: TrackRef<'_>,
+    input: &VehicleInput,
+    (s, o): (RunSpec, VerticalOptions),
+) -> Result<RunResult, SolverError> {
+    VerticalMethod::new(track, input, s, o)?.run()
+}
+
+fn moving_forces(force: f64) -> VehicleInput {
+    VehicleInput::MovingForces {
+        name: format!("{:.1} kN", force * 1e-3),
+        forces: Rail::BOTH
+            .iter()
+            .map(|&rail| MovingForce {
+                x: 0.0,
+                rail,
+                force,
+            })
+            .collect(),
     }
 }
 
@@ -66,7 +82,7 @@ fn at_zero_speed_nothing_moves() {
     )
     .unwrap();
     let h = &out.result.history;
-    for (c, q) in h.wheel_force.iter().enumerate() {
+    for (c, q) in h.wheel(Quantity::WheelRailForce).iter().enumerate() {
         let (lo, hi) = q
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
@@ -74,7 +90,7 @@ fn at_zero_speed_nothing_moves() {
             });
         assert!(hi - lo < 1e-6 * hi, "wheel {c}: {lo} .. {hi}");
     }
-    for (j, pads) in h.pad.iter().enumerate() {
+    for (j, pads) in h.sleeper(Quantity::PadForce).iter().enumerate() {
         for p in pads {
             let (lo, hi) = p
                 .iter()
@@ -96,40 +112,22 @@ fn quasi_static_run_matches_the_static_solver() {
     // the pad forces and the rail deflection under the load follow the
     // static solution at every position (within 1 %, seed issue 5).
     let p = seed_track();
-    let m = vertical_model(&p, &[(25, 0.007)]);
-    let input = VehicleInput::MovingForces {
-        name: "107.5 kN".into(),
-        forces: Rail::BOTH
-            .iter()
-            .map(|&rail| MovingForce {
-                x: 0.0,
-                rail,
-                force: 107.5e3,
-            })
-            .collect(),
-    };
+    let m = vertical_model(&p, &[(25, VOID_GAP)]);
+    let input = moving_forces(WHEEL_LOAD);
     let mut s = spec(0.5, 15.4, 17.1, 2);
-    s.dt = 2e-4;
-    s.output_every = 50;
-    let r = Simulation::new(TrackRef::Flexible(&m), &input, s.clone())
-        .unwrap()
-        .run()
-        .unwrap();
+    s.0.dt = 2e-4;
+    s.0.output_every = 50;
+    let r = run(TrackRef::Flexible(&m), &input, s).unwrap();
+    // Step control: ceil(1.7 m / (0.5 m/s · 0.2 ms)) steps, 17 000 and a
+    // rounding hair.
+    assert_eq!(r.stats.steps, 17001);
     let h = &r.history;
+    let pads = h.sleeper(Quantity::PadForce);
     let mut checked = 0;
     for (k, &x) in h.position.iter().enumerate() {
-        let loads: Vec<StaticLoad> = Rail::BOTH
-            .iter()
-            .map(|&rail| StaticLoad {
-                rail,
-                x,
-                vertical: 107.5e3,
-                lateral: 0.0,
-            })
-            .collect();
-        let st = m.solve_static(&loads, true).unwrap();
+        let st = m.solve_static(&wheel_loads(x, WHEEL_LOAD), true).unwrap();
         let pt = m.rail_point(Rail::Left, x).unwrap();
-        let w_static = pt.w(&st.u) + pt.w_local_compliance * 107.5e3;
+        let w_static = pt.w(&st.u) + pt.w_local_compliance * WHEEL_LOAD;
         let w = h.rail_deflection[0][k];
         assert!(
             (w / w_static - 1.0).abs() < 0.01,
@@ -137,10 +135,10 @@ fn quasi_static_run_matches_the_static_solver() {
         );
         for (j, &i) in h.sleepers.iter().enumerate() {
             if (23..=27).contains(&i) {
-                let dynamic = h.pad[j][0][k];
+                let dynamic = pads[j][0][k];
                 let stat = st.sleepers[i].pad_vertical[0];
                 assert!(
-                    (dynamic - stat).abs() < 0.01 * 107.5e3 * 0.5,
+                    (dynamic - stat).abs() < 0.01 * WHEEL_LOAD * 0.5,
                     "x {x} sleeper {i}: {dynamic} vs {stat}"
                 );
             }
@@ -162,23 +160,17 @@ fn energy_is_conserved_without_damping() {
     for c in &mut p.ballast.vertical.classes {
         c.damping.0 = 0.0;
     }
-    let mut o = TrackOptions::defaults(&p);
-    o.subsystem = Subsystem::Vertical;
-    o.gaps = vec![[0.0; 2]; o.sleepers];
-    o.gaps[25] = [0.0005, 0.0005]; // a small void that closes under the wheel
-    let m = TrackModel::new(&p, &o).unwrap();
+    // A small void that closes under the wheel.
+    let m = vertical_model(&p, &[(25, 0.0005)]);
     assert!(m.damping.as_ref().val().iter().all(|v| *v == 0.0));
     let mut v = vehicle("single-wheelset");
     v.damping.fill(0.0);
     let input = VehicleInput::Dynamic(v);
     let balance = |dt: f64| {
         let mut s = spec(40.0, 13.0, 19.0, 2);
-        s.dt = dt;
-        s.energy = true;
-        let r = Simulation::new(TrackRef::Flexible(&m), &input, s)
-            .unwrap()
-            .run()
-            .unwrap();
+        s.0.dt = dt;
+        s.1.energy = true;
+        let r = run(TrackRef::Flexible(&m), &input, s).unwrap();
         let e0 = r.energy[0].energy;
         let scale = r.energy.iter().map(|e| e.work_in.abs()).fold(0.0, f64::max);
         let worst = r
@@ -211,37 +203,28 @@ fn energy_is_conserved_without_damping() {
 
 fn run_class91(speed_kmh: f64, gaps: &[(usize, f64)], dt: f64, epb: usize) -> RunResult {
     let p = seed_track();
-    let mut o = TrackOptions::defaults(&p);
-    o.subsystem = Subsystem::Vertical;
+    let mut o = track_options(&p, Subsystem::Vertical, gaps);
     o.elements_per_bay = epb;
-    o.gaps = vec![[0.0; 2]; o.sleepers];
-    for &(i, g) in gaps {
-        o.gaps[i] = [g, g];
-    }
     let m = TrackModel::new(&p, &o).unwrap();
     let v = vehicle("class91");
     let n = v.wheels.len();
-    let xmax = v.wheels.iter().map(|w| w.x).fold(f64::MIN, f64::max);
-    let xmin = v.wheels.iter().map(|w| w.x).fold(f64::MAX, f64::min);
+    let wheel_x: Vec<f64> = v.wheels.iter().map(|w| w.x).collect();
     let input = VehicleInput::Dynamic(v);
     let (x0, x1) = m.rail_range();
     let end = p.end_zone_length(o.ballast_stiffness);
-    let mut s = spec(speed_kmh / 3.6, x0 - 1.0 - xmax, x1 - xmin, n);
-    s.dt = dt;
-    s.monitor = (x0 + end, x1 - end);
-    s.output_every = 1;
-    Simulation::new(TrackRef::Flexible(&m), &input, s)
-        .unwrap()
-        .run()
-        .unwrap()
+    let (start, stop) = problems::run_window((x0, x1), &wheel_x);
+    let mut s = spec(speed_kmh / 3.6, start, stop, n);
+    s.0.dt = dt;
+    s.0.monitor = (x0 + end, x1 - end);
+    run(TrackRef::Flexible(&m), &input, s).unwrap()
 }
 
 #[test]
 fn symmetric_vehicle_and_track_give_equal_left_and_right_forces() {
-    let r = run_class91(161.0, &[(25, 0.007)], 1e-4, 8);
-    let h = &r.history;
+    let r = run_class91(161.0, &[(25, VOID_GAP)], 1e-4, 8);
+    let q = r.history.wheel(Quantity::WheelRailForce);
     for ws in 0..4 {
-        for (l, rr) in h.wheel_force[2 * ws].iter().zip(&h.wheel_force[2 * ws + 1]) {
+        for (l, rr) in q[2 * ws].iter().zip(&q[2 * ws + 1]) {
             assert!(
                 (l - rr).abs() < 1e-6 * l.abs().max(1.0),
                 "wheelset {ws}: {l} vs {rr}"
@@ -249,8 +232,9 @@ fn symmetric_vehicle_and_track_give_equal_left_and_right_forces() {
         }
     }
     for s in &r.sleepers {
-        assert!((s.pad[0] - s.pad[1]).abs() < 1e-6 * s.pad[0].abs().max(1.0));
-        assert!((s.ballast[0] - s.ballast[1]).abs() < 1e-6 * s.ballast[0].abs().max(1.0));
+        let (pad, ballast) = (s[Quantity::PadForce], s[Quantity::BallastForce]);
+        assert!((pad[0] - pad[1]).abs() < 1e-6 * pad[0].abs().max(1.0));
+        assert!((ballast[0] - ballast[1]).abs() < 1e-6 * ballast[0].abs().max(1.0));
     }
 }
 
@@ -283,18 +267,13 @@ fn nominal_track_forces_oscillate_at_the_sleeper_passing_frequency() {
     let v = vehicle("single-wheelset");
     let input = VehicleInput::Dynamic(v);
     let speed = 100.0 / 3.6;
-    let mut s = spec(speed, 4.0, 28.0, 2);
-    s.dt = 1e-4;
-    let r = Simulation::new(TrackRef::Flexible(&m), &input, s)
-        .unwrap()
-        .run()
-        .unwrap();
+    let r = run(TrackRef::Flexible(&m), &input, spec(speed, 4.0, 28.0, 2)).unwrap();
     let h = &r.history;
     // Skip the first 0.1 s (start on the flexible track's static bowl).
     let k0 = h.time.iter().position(|t| *t > 0.1).unwrap();
-    let q = &h.wheel_force[0][k0..];
+    let q = &h.wheel(Quantity::WheelRailForce)[0][k0..];
     let f = dominant_frequency(q, 1e-4, 10.0, 200.0);
-    let expect = speed / 0.65;
+    let expect = sleeper_passing_frequency(speed, p.sleeper.spacing.0);
     println!("dominant contact-force frequency {f:.2} Hz, sleeper passing {expect:.2} Hz");
     assert!((f / expect - 1.0).abs() < 0.02, "{f} vs {expect}");
 }
@@ -308,41 +287,14 @@ fn moving_force_matches_the_steady_state_beam_on_elastic_foundation() {
     // within a bay; its bay average is the continuous value).
     let p = seed_track();
     let m = vertical_model(&p, &[]);
-    let input = VehicleInput::MovingForces {
-        name: "100 kN".into(),
-        forces: Rail::BOTH
-            .iter()
-            .map(|&rail| MovingForce {
-                x: 0.0,
-                rail,
-                force: 100e3,
-            })
-            .collect(),
-    };
+    let input = moving_forces(100e3);
     let speed = 300.0 / 3.6;
     let s = spec(speed, 8.0 - 0.325, 8.0 - 0.325 + 10.0 * 0.65, 2);
-    let r = Simulation::new(TrackRef::Flexible(&m), &input, s)
-        .unwrap()
-        .run()
-        .unwrap();
+    let r = run(TrackRef::Flexible(&m), &input, s).unwrap();
     let w = &r.history.rail_deflection[0];
     let mean_fe = w.iter().sum::<f64>() / w.len() as f64;
-    // Continuous foundation: the series pad-ballast stiffness and damping per
-    // seat over the spacing (the sleeper mass hardly matters at these speeds).
-    let kb = p.ballast.vertical.default_stiffness.0;
-    let sup = reference::vertical_support(&p, kb);
-    let (kp, kb) = (sup.pad_k, sup.ballast_k);
-    // Two spring-dampers in series, to first order in the damping.
-    let c_series = (sup.pad_c * kb * kb + sup.ballast_c * kp * kp) / (kp + kb).powi(2);
-    let beam = MovingLoadBeam::new(
-        &reference::rail_vertical(&p),
-        BeamTheory::Timoshenko,
-        sup.foundation_modulus(),
-        c_series / sup.spacing,
-    )
-    .unwrap();
-    let dynamic = beam.solve(100e3, speed).unwrap().deflection(0.0);
-    let still = beam.solve(100e3, 0.1).unwrap().deflection(0.0);
+    let dynamic = problems::moving_load_deflection(&p, 100e3, speed).unwrap();
+    let still = problems::moving_load_deflection(&p, 100e3, 0.1).unwrap();
     // The gravity preload of the self-weight sits in the FE deflection too.
     let st = m.solve_static(&[], true).unwrap();
     let pre = st.nodes[m.sleeper_node[15]].deflection[0];
@@ -360,18 +312,10 @@ fn moving_force_matches_the_steady_state_beam_on_elastic_foundation() {
 fn convergence_in_dt_and_mesh_at_the_default_settings() {
     // The one-void class 91 case at 200 km/h: halving dt and doubling the
     // elements per bay change the peak forces and stress by less than 1 %.
-    let base = run_class91(200.0, &[(25, 0.007)], 1e-4, 8);
-    let half_dt = run_class91(200.0, &[(25, 0.007)], 5e-5, 8);
-    let fine = run_class91(200.0, &[(25, 0.007)], 1e-4, 16);
-    let peaks = |r: &RunResult| {
-        let m = &r.maxima;
-        [
-            m.wheel_rail_force.value,
-            m.pad_force.value,
-            m.ballast_force.value,
-            m.rail_foot_stress.value,
-        ]
-    };
+    let base = run_class91(200.0, &[(25, VOID_GAP)], 1e-4, 8);
+    let half_dt = run_class91(200.0, &[(25, VOID_GAP)], 5e-5, 8);
+    let fine = run_class91(200.0, &[(25, VOID_GAP)], 1e-4, 16);
+    let peaks = |r: &RunResult| Quantity::SIMULATED.map(|q| r.maxima[q].value);
     let (b, h, f) = (peaks(&base), peaks(&half_dt), peaks(&fine));
     for k in 0..4 {
         println!(
@@ -400,16 +344,11 @@ fn one_void_case_reproduces_the_seeds_qualitative_findings() {
     )
     .unwrap();
     let nominal = run_case(&case("vehicle: class91\nspeed: 161 km/h\n"), None).unwrap();
-    let at = |o: &voidtrack::case::CaseOutput, i: usize| {
-        o.result
-            .sleepers
-            .iter()
-            .find(|s| s.index == i)
-            .unwrap()
-            .clone()
+    let ballast = |o: &CaseOutput, i: usize| {
+        o.result.sleepers.iter().find(|s| s.index == i).unwrap()[Quantity::BallastForce]
     };
-    assert_eq!(at(&void, 25).ballast, [0.0, 0.0]);
-    let inc = |i: usize| at(&void, i).ballast[0] / at(&nominal, i).ballast[0] - 1.0;
+    assert_eq!(ballast(&void, 25), [0.0, 0.0]);
+    let inc = |i: usize| ballast(&void, i)[0] / ballast(&nominal, i)[0] - 1.0;
     println!(
         "ballast increase i-2..i+2: {:.3} {:.3} {:.3} {:.3}",
         inc(23),
@@ -424,17 +363,10 @@ fn one_void_case_reproduces_the_seeds_qualitative_findings() {
         inc(24)
     );
     assert!(inc(24) > 2.0 * inc(23).abs() && inc(26) > 2.0 * inc(27).abs());
-    let m = |o: &voidtrack::case::CaseOutput| o.result.maxima;
-    let rise = |a: f64, b: f64| a / b - 1.0;
-    let wheel = rise(
-        m(&void).wheel_rail_force.value,
-        m(&nominal).wheel_rail_force.value,
-    );
-    let pad = rise(m(&void).pad_force.value, m(&nominal).pad_force.value);
-    let ballast = rise(
-        m(&void).ballast_force.value,
-        m(&nominal).ballast_force.value,
-    );
+    let rise = |q: Quantity| void.result.maxima[q].value / nominal.result.maxima[q].value - 1.0;
+    let wheel = rise(Quantity::WheelRailForce);
+    let pad = rise(Quantity::PadForce);
+    let ballast = rise(Quantity::BallastForce);
     println!(
         "increases: wheel-rail {:.1} %, pad {:.1} %, ballast {:.1} %",
         wheel * 100.0,
@@ -474,7 +406,8 @@ fn a_section_too_short_for_its_monitored_zone_is_an_error_not_an_empty_table() {
     assert!(!out.summary.sleepers.is_empty());
     // A sleeper under a 107.5 kN wheel carries a good part of it.
     let pad = out.summary.max.pad_force_kn.as_ref().unwrap().value;
-    assert!(pad > 0.3 * 107.5 && pad < 107.5, "{pad}");
+    let load = WHEEL_LOAD * 1e-3;
+    assert!(pad > 0.3 * load && pad < load, "{pad}");
 }
 
 #[test]
@@ -484,10 +417,7 @@ fn a_numerical_blow_up_stops_the_run_with_time_step_and_cause() {
     let mut v = vehicle("single-wheelset");
     v.stiffness[(0, 0)] = f64::NAN;
     let input = VehicleInput::Dynamic(v);
-    let s = spec(30.0, 5.0, 8.0, 2);
-    let err = Simulation::new(TrackRef::Flexible(&m), &input, s)
-        .and_then(|sim| sim.run())
-        .unwrap_err();
+    let err = run(TrackRef::Flexible(&m), &input, spec(30.0, 5.0, 8.0, 2)).unwrap_err();
     let text = err.to_string();
     assert!(
         matches!(err, SolverError::BlowUp { .. } | SolverError::Newton { .. }),
@@ -501,9 +431,7 @@ fn moving_track_baseline_has_the_flexible_tracks_static_stiffness() {
     // Seed section 2.2.1: the moving track under each wheelset, tuned to the
     // flexible track's static stiffness under a wheelset.
     let p = seed_track();
-    let mut o = TrackOptions::defaults(&p);
-    o.subsystem = Subsystem::Vertical;
-    let moving = voidtrack::solver::moving_track::MovingTrack::new(&p, &o, 1).unwrap();
+    let moving = MovingTrack::new(&p, &track_options(&p, Subsystem::Vertical, &[]), 1).unwrap();
     let flex = vertical_model(&p, &[]);
     // Static stiffness under a pair of wheel loads, solved on both models.
     let k_moving = {
@@ -515,15 +443,7 @@ fn moving_track_baseline_has_the_flexible_tracks_static_stiffness() {
             .solve_in_place(&mut f);
         1.0 / f[moving.rail_dof(0, Rail::Left)]
     };
-    let loads: Vec<StaticLoad> = Rail::BOTH
-        .iter()
-        .map(|&rail| StaticLoad {
-            rail,
-            x: 16.25,
-            vertical: 1.0,
-            lateral: 0.0,
-        })
-        .collect();
+    let loads = wheel_loads(16.25, 1.0);
     let w = flex.solve_static(&loads, false).unwrap().nodes[flex.sleeper_node[25]].deflection[0];
     assert!(
         (k_moving * w - 1.0).abs() < 1e-9,
@@ -534,13 +454,10 @@ fn moving_track_baseline_has_the_flexible_tracks_static_stiffness() {
     // A slow run on the moving track keeps the static wheel load.
     let input = VehicleInput::Dynamic(vehicle("single-wheelset"));
     let mut s = spec(1.0, 16.0, 16.3, 2);
-    s.dt = 2e-4;
-    let rm = Simulation::new(TrackRef::Moving(&moving), &input, s)
-        .unwrap()
-        .run()
-        .unwrap();
-    for q in &rm.history.wheel_force[0] {
-        assert!((q / 107.5e3 - 1.0).abs() < 1e-3, "{q}");
+    s.0.dt = 2e-4;
+    let rm = run(TrackRef::Moving(&moving), &input, s).unwrap();
+    for q in &rm.history.wheel(Quantity::WheelRailForce)[0] {
+        assert!((q / WHEEL_LOAD - 1.0).abs() < 1e-3, "{q}");
     }
 }
 
@@ -586,12 +503,7 @@ fn small_voids_closing_at_speed_converge_at_the_default_step() {
     // The small gaps close under load: those sleepers carry ballast force,
     // the 7.5 and 8.5 mm voids hang free.
     let ballast = |i: usize| {
-        out.result
-            .sleepers
-            .iter()
-            .find(|s| s.index == i)
-            .unwrap()
-            .ballast[0]
+        out.result.sleepers.iter().find(|s| s.index == i).unwrap()[Quantity::BallastForce][0]
     };
     assert_eq!(ballast(20), 0.0);
     assert_eq!(ballast(23), 0.0);
@@ -612,4 +524,92 @@ fn every_built_in_case_file_parses_and_validates() {
         c.validate(b.path)
             .unwrap_or_else(|e| panic!("{}: {e}", b.path));
     }
+}
+
+/// The wheel force history of the dip problem ([`DIP`]) with `scheme` at
+/// the step `DIP.dt / refine`, sampled at the multiples of `DIP.dt`.
+fn dip_history(scheme: Newmark, refine: usize) -> Vec<f64> {
+    let p = seed_track();
+    let moving = MovingTrack::new(&p, &track_options(&p, Subsystem::Vertical, &[]), 1).unwrap();
+    let input = VehicleInput::Dynamic(vehicle(DIP.vehicle));
+    let (x, z) = DIP.samples();
+    let spec = RunSpec {
+        scheme,
+        output_every: refine,
+        irregularity: Some(Irregularity {
+            x,
+            z: [z.clone(), z],
+        }),
+        ..RunSpec::new(DIP.speed, DIP.dt / refine as f64, 0.0, DIP.end_x())
+    };
+    let options = VerticalOptions {
+        contact: ContactLaw::Linear,
+        hertz_constants: vec![HERTZ_CONSTANT; 2],
+        energy: false,
+    };
+    let r = run(TrackRef::Moving(&moving), &input, (spec, options)).unwrap();
+    r.history.wheel(Quantity::WheelRailForce)[0].clone()
+}
+
+/// The observed orders of accuracy of `scheme` on the dip problem from the
+/// steps dt, dt/2, dt/4 against the average-acceleration solution at dt/32:
+/// `log2(e(dt) / e(dt/2))` and `log2(e(dt/2) / e(dt/4))`, `e` the largest
+/// difference of the wheel force at the common samples.
+fn observed_orders(scheme: Newmark, reference: &[f64]) -> [f64; 2] {
+    let e: Vec<f64> = [1, 2, 4]
+        .iter()
+        .map(|&r| {
+            let h = dip_history(scheme, r);
+            h.iter()
+                .zip(reference)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    println!("dip problem, {scheme:?}: errors {e:?} N");
+    [(e[0] / e[1]).log2(), (e[1] / e[2]).log2()]
+}
+
+/// Second order within ±0.15 at both refinements.
+fn second_order(orders: [f64; 2]) -> bool {
+    orders.iter().all(|p| (p - 2.0).abs() <= 0.15)
+}
+
+#[test]
+fn the_newmark_scheme_is_second_order_in_time() {
+    // The dip problem is smooth and linear (moving track, linear contact):
+    // average acceleration converges at order 2; a scheme of order 1 (γ > ½,
+    // with β = (γ + ½)²/4, the dissipative Newmark family) fails the same check.
+    let reference = dip_history(Newmark::AVERAGE_ACCELERATION, 32);
+    let orders = observed_orders(Newmark::AVERAGE_ACCELERATION, &reference);
+    println!("observed orders {orders:.3?}");
+    assert!(second_order(orders), "{orders:?}");
+    let first = Newmark {
+        beta: 0.3025,
+        gamma: 0.6,
+    };
+    let orders = observed_orders(first, &reference);
+    println!("first-order scheme: observed orders {orders:.3?}");
+    assert!(!second_order(orders), "{orders:?}");
+    assert!(orders.iter().all(|p| (p - 1.0).abs() < 0.3), "{orders:?}");
+}
+
+#[test]
+fn the_step_control_of_the_canonical_vertical_case_is_pinned() {
+    // The class 91 over one void at 161 km/h (the seed's one-void case):
+    // the steps follow from the run's window and dt, the computed columns
+    // of S⁻¹ from the DOFs the wheels and the void touch, the Newton
+    // iterations from the tolerance (statistics asserted as diffsol and
+    // russell do, so that a change of step control shows).
+    let r = run_class91(161.0, &[(25, VOID_GAP)], 1e-4, 8);
+    let s = r.stats;
+    println!("{s:?}");
+    assert_eq!((s.steps, s.columns, s.newton_max), (10733, 1634, 3));
+    // The total moves with the last digits of the forces: within 1 %.
+    let expect = 31507.0;
+    assert!(
+        (s.newton_iterations as f64 / expect - 1.0).abs() < 0.01,
+        "{}",
+        s.newton_iterations
+    );
 }

@@ -48,7 +48,7 @@
 //! linear spring-dampers.
 
 use super::beam::{PlanarBeam, TorsionBeam};
-use super::params::{ELEMENTS_PER_BAY, SLEEPERS, TrackParams};
+use super::params::{ELEMENTS_PER_BAY, RailPad, SLEEPERS, TrackParams};
 use crate::frame::{GRAVITY, Rail};
 use crate::sparse::{SparseError, Triplets};
 use faer::sparse::SparseColMat;
@@ -342,262 +342,34 @@ pub struct TrackModel {
 impl TrackModel {
     /// Assembles the model. Errors when an option is out of range.
     pub fn new(params: &TrackParams, options: &TrackOptions) -> Result<TrackModel, TrackError> {
+        check_options(options)?;
         let n = options.sleepers;
-        if !(SLEEPERS.0..=SLEEPERS.1).contains(&n) {
-            return Err(TrackError::Option {
-                what: "the number of sleepers",
-                allowed: format!("between {} and {}", SLEEPERS.0, SLEEPERS.1),
-                got: n.to_string(),
-            });
-        }
         let epb = options.elements_per_bay;
-        if !(ELEMENTS_PER_BAY.0..=ELEMENTS_PER_BAY.1).contains(&epb) {
-            return Err(TrackError::Option {
-                what: "elements_per_bay",
-                allowed: format!(
-                    "between {} (the seed's discrete rail; 8-12 is its FE rail) and {}",
-                    ELEMENTS_PER_BAY.0, ELEMENTS_PER_BAY.1
-                ),
-                got: epb.to_string(),
-            });
-        }
         let kb = options.ballast_stiffness;
-        if !(kb.is_finite() && kb > 0.0) {
-            return Err(TrackError::Option {
-                what: "the ballast stiffness",
-                allowed: "> 0 N/m".into(),
-                got: format!("{kb} N/m"),
-            });
-        }
-        if options.gaps.len() > n {
-            return Err(TrackError::Placement(format!(
-                "the void layout has {} sleepers but the flexible section has {n}",
-                options.gaps.len()
-            )));
-        }
-        for (i, g) in options.gaps.iter().enumerate() {
-            for (r, v) in g.iter().enumerate() {
-                if !(v.is_finite() && *v >= 0.0 && *v < 0.1) {
-                    return Err(TrackError::Placement(format!(
-                        "sleeper {i} {} end: the void gap must be between 0 and 100 mm; got {:.3} mm",
-                        Rail::BOTH[r],
-                        v * 1e3
-                    )));
-                }
-            }
-        }
-
         let s = params.sleeper.spacing.0;
         let a = params.sleeper.rail_seat_half_distance.0;
         let le = s / epb as f64;
         let n_nodes = (n + 1) * epb + 1;
         let node_x: Vec<f64> = (0..n_nodes).map(|j| -s + j as f64 * le).collect();
         let sleeper_node: Vec<usize> = (0..n).map(|i| (i + 1) * epb).collect();
-        let sub = options.subsystem;
-
-        // Number the DOFs station by station.
-        let mut next = 0usize;
-        let mut take = |present: bool| {
-            if present {
-                next += 1;
-                Some(next - 1)
-            } else {
-                None
-            }
-        };
-        let mut rail_dofs = vec![[[None; 5]; 2]; n_nodes];
-        let mut sleeper_dofs = vec![[None; 3]; n];
-        let kinds = [
-            RailDof::V,
-            RailDof::W,
-            RailDof::Roll,
-            RailDof::PsiW,
-            RailDof::PsiV,
-        ];
-        let skinds = [SleeperDof::Y, SleeperDof::Z, SleeperDof::Roll];
-        for j in 0..n_nodes {
-            let end = j == 0 || j == n_nodes - 1;
-            for r in 0..2 {
-                for k in kinds {
-                    let pinned = end && matches!(k, RailDof::V | RailDof::W | RailDof::Roll);
-                    rail_dofs[j][r][k as usize] = take(sub.has_rail(k) && !pinned);
-                }
-            }
-            if j >= epb && (j - epb) % epb == 0 && (j - epb) / epb < n {
-                let i = (j - epb) / epb;
-                for k in skinds {
-                    sleeper_dofs[i][k as usize] = take(sub.has_sleeper(k));
-                }
-            }
-        }
-        let n_dof = next;
-
-        let rail = &params.rail;
-        let g_mod = rail.shear_modulus();
-        let rho = rail.density();
-        let vertical_beam = PlanarBeam {
-            ei: rail.young_modulus.0 * rail.i_vertical_bending.0,
-            kga: rail.shear_coefficient_vertical * g_mod * rail.area.0,
-            rho_a: rail.mass_per_length.0,
-            rho_i: rho * rail.i_vertical_bending.0,
-            length: le,
-        };
-        let lateral_beam = PlanarBeam {
-            ei: rail.young_modulus.0 * rail.i_lateral_bending.0,
-            kga: rail.shear_coefficient_lateral * g_mod * rail.area.0,
-            rho_a: rail.mass_per_length.0,
-            rho_i: rho * rail.i_lateral_bending.0,
-            length: le,
-        };
-        let torsion_beam = TorsionBeam {
-            gj: g_mod * rail.torsion_constant.0,
-            rho_ip: rail.roll_inertia_per_length(),
-            length: le,
-        };
+        let (rail_dofs, sleeper_dofs, n_dof) = number_dofs(n, epb, options.subsystem);
+        let (vertical_beam, lateral_beam, torsion_beam) = rail_beams(params, le);
 
         let mut km = Triplets::new(n_dof);
         let mut cm = Triplets::new(n_dof);
         let mut mm = Triplets::new(n_dof);
         let mut gravity = vec![0.0; n_dof];
-
-        // Rails.
-        let elements = ElementMatrices {
-            k_vertical: to_arr4(&vertical_beam.stiffness()),
-            m_vertical: to_arr4(&vertical_beam.mass()),
-            k_lateral: to_arr4(&lateral_beam.stiffness()),
-            m_lateral: to_arr4(&lateral_beam.mass()),
-            k_torsion: to_arr2(&torsion_beam.stiffness()),
-            m_torsion: to_arr2(&torsion_beam.mass()),
-            // Consistent gravity load of the rail's weight on a vertical element.
-            gravity_load: vertical_beam.uniform_load(rail.mass_per_length.0 * GRAVITY),
-        };
-        let (kv, mv, kl, ml, kt, mt) = (
-            &elements.k_vertical,
-            &elements.m_vertical,
-            &elements.k_lateral,
-            &elements.m_lateral,
-            &elements.k_torsion,
-            &elements.m_torsion,
-        );
-        let grav_e = elements.gravity_load;
-        for e in 0..n_nodes - 1 {
-            for r in 0..2 {
-                let (d1, d2) = (&rail_dofs[e][r], &rail_dofs[e + 1][r]);
-                let wd = [
-                    d1[RailDof::W as usize],
-                    d1[RailDof::PsiW as usize],
-                    d2[RailDof::W as usize],
-                    d2[RailDof::PsiW as usize],
-                ];
-                km.add_block(&wd, kv);
-                mm.add_block(&wd, mv);
-                for (d, f) in wd.iter().zip(grav_e) {
-                    if let Some(d) = d {
-                        gravity[*d] += f;
-                    }
-                }
-                let vd = [
-                    d1[RailDof::V as usize],
-                    d1[RailDof::PsiV as usize],
-                    d2[RailDof::V as usize],
-                    d2[RailDof::PsiV as usize],
-                ];
-                km.add_block(&vd, kl);
-                mm.add_block(&vd, ml);
-                let td = [d1[RailDof::Roll as usize], d2[RailDof::Roll as usize]];
-                km.add_block(&td, kt);
-                mm.add_block(&td, mt);
-            }
-        }
-
-        // Pads, sleepers, ballast.
-        let pad = &params.pad;
+        let elements = ElementMatrices::of(params, &vertical_beam, &lateral_beam, &torsion_beam);
+        add_rails(&mut km, &mut mm, &mut gravity, &rail_dofs, &elements);
         let cb = params.ballast_damping(kb);
-        let lat = &params.ballast.lateral;
-        let sm = params.sleeper.mass.0;
-        let si = params.sleeper.roll_inertia.0;
-        let mut gaps = Vec::new();
-        for i in 0..n {
-            let sd = sleeper_dofs[i];
-            let (sy, sz, sr) = (
-                sd[SleeperDof::Y as usize],
-                sd[SleeperDof::Z as usize],
-                sd[SleeperDof::Roll as usize],
-            );
-            add_diag(&mut mm, sy, sm);
-            add_diag(&mut mm, sz, sm);
-            add_diag(&mut mm, sr, si);
-            if let Some(z) = sz {
-                gravity[z] += sm * GRAVITY;
-            }
-            let node = &rail_dofs[sleeper_node[i]];
-            let gap_pair = options.gaps.get(i).copied().unwrap_or([0.0, 0.0]);
-            for rail_side in Rail::BOTH {
-                let r = rail_side.index();
-                let arm = rail_side.side() * a;
-                let rd = &node[r];
-                // Vertical pad: rail w against the seat z + arm·φ_s.
-                let vdofs = [rd[RailDof::W as usize], sz, sr];
-                let b = [1.0, -1.0, -arm];
-                add_spring(&mut km, &vdofs, &b, pad.vertical.stiffness.0);
-                add_spring(&mut cm, &vdofs, &b, pad.vertical.damping.0);
-                // Lateral pad.
-                let ldofs = [rd[RailDof::V as usize], sy];
-                add_spring(&mut km, &ldofs, &[1.0, -1.0], pad.lateral.stiffness.0);
-                add_spring(&mut cm, &ldofs, &[1.0, -1.0], pad.lateral.damping.0);
-                // Roll pad.
-                let rdofs = [rd[RailDof::Roll as usize], sr];
-                add_spring(&mut km, &rdofs, &[1.0, -1.0], pad.roll.stiffness.0);
-                add_spring(&mut cm, &rdofs, &[1.0, -1.0], pad.roll.damping.0);
-                // Rotations against the non-pitching, non-yawing sleeper.
-                add_diag(
-                    &mut km,
-                    rd[RailDof::PsiW as usize],
-                    pad.rotation_vertical_plane.stiffness.0,
-                );
-                add_diag(
-                    &mut cm,
-                    rd[RailDof::PsiW as usize],
-                    pad.rotation_vertical_plane.damping.0,
-                );
-                add_diag(
-                    &mut km,
-                    rd[RailDof::PsiV as usize],
-                    pad.rotation_horizontal_plane.stiffness.0,
-                );
-                add_diag(
-                    &mut cm,
-                    rd[RailDof::PsiV as usize],
-                    pad.rotation_horizontal_plane.damping.0,
-                );
-
-                // Ballast under this end.
-                let gap = gap_pair[r];
-                let bdofs = [sz, sr];
-                let bb = [1.0, arm];
-                if gap > 0.0 {
-                    if let Some(z) = sz {
-                        gaps.push(GapElement {
-                            sleeper: i,
-                            rail: rail_side,
-                            gap,
-                            stiffness: kb,
-                            damping: cb,
-                            damping_onset: params.ballast.vertical.damping_onset.0,
-                            z,
-                            roll: sr,
-                            arm,
-                        });
-                    }
-                } else {
-                    add_spring(&mut km, &bdofs, &bb, kb);
-                    add_spring(&mut cm, &bdofs, &bb, cb);
-                }
-                let f = if gap > 0.0 { lat.voided_fraction } else { 1.0 };
-                add_diag(&mut km, sy, f * lat.stiffness.0);
-                add_diag(&mut cm, sy, f * lat.damping.0);
-            }
-        }
+        let supports = Supports {
+            rail_dofs: &rail_dofs,
+            sleeper_dofs: &sleeper_dofs,
+            sleeper_node: &sleeper_node,
+            seat: a,
+            ballast_damping: cb,
+        };
+        let gaps = supports.add(params, options, [&mut km, &mut cm, &mut mm], &mut gravity);
 
         Ok(TrackModel {
             params: params.clone(),
@@ -724,6 +496,339 @@ impl TrackModel {
             self.spacing
         ))
     }
+}
+
+/// The options' ranges: the number of sleepers, the elements per bay, the
+/// ballast stiffness and the void gaps.
+fn check_options(options: &TrackOptions) -> Result<(), TrackError> {
+    let n = options.sleepers;
+    if !(SLEEPERS.0..=SLEEPERS.1).contains(&n) {
+        return Err(TrackError::Option {
+            what: "the number of sleepers",
+            allowed: format!("between {} and {}", SLEEPERS.0, SLEEPERS.1),
+            got: n.to_string(),
+        });
+    }
+    let epb = options.elements_per_bay;
+    if !(ELEMENTS_PER_BAY.0..=ELEMENTS_PER_BAY.1).contains(&epb) {
+        return Err(TrackError::Option {
+            what: "elements_per_bay",
+            allowed: format!(
+                "between {} (the seed's discrete rail; 8-12 is its FE rail) and {}",
+                ELEMENTS_PER_BAY.0, ELEMENTS_PER_BAY.1
+            ),
+            got: epb.to_string(),
+        });
+    }
+    let kb = options.ballast_stiffness;
+    if !(kb.is_finite() && kb > 0.0) {
+        return Err(TrackError::Option {
+            what: "the ballast stiffness",
+            allowed: "> 0 N/m".into(),
+            got: format!("{kb} N/m"),
+        });
+    }
+    if options.gaps.len() > n {
+        return Err(TrackError::Placement(format!(
+            "the void layout has {} sleepers but the flexible section has {n}",
+            options.gaps.len()
+        )));
+    }
+    for (i, g) in options.gaps.iter().enumerate() {
+        for (r, v) in g.iter().enumerate() {
+            if !(v.is_finite() && *v >= 0.0 && *v < 0.1) {
+                return Err(TrackError::Placement(format!(
+                    "sleeper {i} {} end: the void gap must be between 0 and 100 mm; got {:.3} mm",
+                    Rail::BOTH[r],
+                    v * 1e3
+                )));
+            }
+        }
+    }
+
+    Ok(())
+}
+
+/// The rail and sleeper degrees of freedom, numbered station by station
+/// (the rails' ends pinned in v, w and roll), and their count.
+#[allow(clippy::type_complexity)]
+fn number_dofs(
+    n: usize,
+    epb: usize,
+    sub: Subsystem,
+) -> (Vec<[[Option<usize>; 5]; 2]>, Vec<[Option<usize>; 3]>, usize) {
+    let n_nodes = (n + 1) * epb + 1;
+    // Number the DOFs station by station.
+    let mut next = 0usize;
+    let mut take = |present: bool| {
+        if present {
+            next += 1;
+            Some(next - 1)
+        } else {
+            None
+        }
+    };
+    let mut rail_dofs = vec![[[None; 5]; 2]; n_nodes];
+    let mut sleeper_dofs = vec![[None; 3]; n];
+    let kinds = [
+        RailDof::V,
+        RailDof::W,
+        RailDof::Roll,
+        RailDof::PsiW,
+        RailDof::PsiV,
+    ];
+    let skinds = [SleeperDof::Y, SleeperDof::Z, SleeperDof::Roll];
+    for j in 0..n_nodes {
+        let end = j == 0 || j == n_nodes - 1;
+        for r in 0..2 {
+            for k in kinds {
+                let pinned = end && matches!(k, RailDof::V | RailDof::W | RailDof::Roll);
+                rail_dofs[j][r][k as usize] = take(sub.has_rail(k) && !pinned);
+            }
+        }
+        if j >= epb && (j - epb) % epb == 0 && (j - epb) / epb < n {
+            let i = (j - epb) / epb;
+            for k in skinds {
+                sleeper_dofs[i][k as usize] = take(sub.has_sleeper(k));
+            }
+        }
+    }
+    let n_dof = next;
+
+    (rail_dofs, sleeper_dofs, n_dof)
+}
+
+/// The rail's vertical, lateral and torsion elements of length `le`.
+fn rail_beams(params: &TrackParams, le: f64) -> (PlanarBeam, PlanarBeam, TorsionBeam) {
+    let rail = &params.rail;
+    let g_mod = rail.shear_modulus();
+    let rho = rail.density();
+    let vertical_beam = PlanarBeam {
+        ei: rail.young_modulus.0 * rail.i_vertical_bending.0,
+        kga: rail.shear_coefficient_vertical * g_mod * rail.area.0,
+        rho_a: rail.mass_per_length.0,
+        rho_i: rho * rail.i_vertical_bending.0,
+        length: le,
+    };
+    let lateral_beam = PlanarBeam {
+        ei: rail.young_modulus.0 * rail.i_lateral_bending.0,
+        kga: rail.shear_coefficient_lateral * g_mod * rail.area.0,
+        rho_a: rail.mass_per_length.0,
+        rho_i: rho * rail.i_lateral_bending.0,
+        length: le,
+    };
+    let torsion_beam = TorsionBeam {
+        gj: g_mod * rail.torsion_constant.0,
+        rho_ip: rail.roll_inertia_per_length(),
+        length: le,
+    };
+
+    (vertical_beam, lateral_beam, torsion_beam)
+}
+
+impl ElementMatrices {
+    fn of(
+        params: &TrackParams,
+        vertical_beam: &PlanarBeam,
+        lateral_beam: &PlanarBeam,
+        torsion_beam: &TorsionBeam,
+    ) -> ElementMatrices {
+        let rail = &params.rail;
+        ElementMatrices {
+            k_vertical: to_arr4(&vertical_beam.stiffness()),
+            m_vertical: to_arr4(&vertical_beam.mass()),
+            k_lateral: to_arr4(&lateral_beam.stiffness()),
+            m_lateral: to_arr4(&lateral_beam.mass()),
+            k_torsion: to_arr2(&torsion_beam.stiffness()),
+            m_torsion: to_arr2(&torsion_beam.mass()),
+            // Consistent gravity load of the rail's weight on a vertical element.
+            gravity_load: vertical_beam.uniform_load(rail.mass_per_length.0 * GRAVITY),
+        }
+    }
+}
+
+/// Adds the rail elements (vertical, lateral, torsion; both rails) and the
+/// consistent gravity load of the rail's weight.
+fn add_rails(
+    km: &mut Triplets,
+    mm: &mut Triplets,
+    gravity: &mut [f64],
+    rail_dofs: &[[[Option<usize>; 5]; 2]],
+    elements: &ElementMatrices,
+) {
+    let n_nodes = rail_dofs.len();
+    let (kv, mv, kl, ml, kt, mt) = (
+        &elements.k_vertical,
+        &elements.m_vertical,
+        &elements.k_lateral,
+        &elements.m_lateral,
+        &elements.k_torsion,
+        &elements.m_torsion,
+    );
+    let grav_e = elements.gravity_load;
+    for e in 0..n_nodes - 1 {
+        for r in 0..2 {
+            let (d1, d2) = (&rail_dofs[e][r], &rail_dofs[e + 1][r]);
+            let wd = [
+                d1[RailDof::W as usize],
+                d1[RailDof::PsiW as usize],
+                d2[RailDof::W as usize],
+                d2[RailDof::PsiW as usize],
+            ];
+            km.add_block(&wd, kv);
+            mm.add_block(&wd, mv);
+            for (d, f) in wd.iter().zip(grav_e) {
+                if let Some(d) = d {
+                    gravity[*d] += f;
+                }
+            }
+            let vd = [
+                d1[RailDof::V as usize],
+                d1[RailDof::PsiV as usize],
+                d2[RailDof::V as usize],
+                d2[RailDof::PsiV as usize],
+            ];
+            km.add_block(&vd, kl);
+            mm.add_block(&vd, ml);
+            let td = [d1[RailDof::Roll as usize], d2[RailDof::Roll as usize]];
+            km.add_block(&td, kt);
+            mm.add_block(&td, mt);
+        }
+    }
+}
+
+/// What the pads, sleepers and ballast are attached to.
+struct Supports<'a> {
+    rail_dofs: &'a [[[Option<usize>; 5]; 2]],
+    sleeper_dofs: &'a [[Option<usize>; 3]],
+    sleeper_node: &'a [usize],
+    seat: f64,
+    ballast_damping: f64,
+}
+
+impl Supports<'_> {
+    /// Adds the pads, the sleepers and the ballast (stiffness, damping,
+    /// mass `[km, cm, mm]`, the sleepers' weight) and returns the gap
+    /// elements of the voided ends.
+    fn add(
+        &self,
+        params: &TrackParams,
+        options: &TrackOptions,
+        [km, cm, mm]: [&mut Triplets; 3],
+        gravity: &mut [f64],
+    ) -> Vec<GapElement> {
+        let (n, kb, a, cb) = (
+            options.sleepers,
+            options.ballast_stiffness,
+            self.seat,
+            self.ballast_damping,
+        );
+        let (rail_dofs, sleeper_dofs, sleeper_node) =
+            (self.rail_dofs, self.sleeper_dofs, self.sleeper_node);
+        let pad = &params.pad;
+        let lat = &params.ballast.lateral;
+        let sm = params.sleeper.mass.0;
+        let si = params.sleeper.roll_inertia.0;
+        let mut gaps = Vec::new();
+        for i in 0..n {
+            let sd = sleeper_dofs[i];
+            let (sy, sz, sr) = (
+                sd[SleeperDof::Y as usize],
+                sd[SleeperDof::Z as usize],
+                sd[SleeperDof::Roll as usize],
+            );
+            add_diag(mm, sy, sm);
+            add_diag(mm, sz, sm);
+            add_diag(mm, sr, si);
+            if let Some(z) = sz {
+                gravity[z] += sm * GRAVITY;
+            }
+            let node = &rail_dofs[sleeper_node[i]];
+            let gap_pair = options.gaps.get(i).copied().unwrap_or([0.0, 0.0]);
+            for rail_side in Rail::BOTH {
+                let r = rail_side.index();
+                let arm = rail_side.side() * a;
+                let rd = &node[r];
+                add_pads(km, cm, pad, rd, [sy, sz, sr], arm);
+
+                // Ballast under this end.
+                let gap = gap_pair[r];
+                let bdofs = [sz, sr];
+                let bb = [1.0, arm];
+                if gap > 0.0 {
+                    if let Some(z) = sz {
+                        gaps.push(GapElement {
+                            sleeper: i,
+                            rail: rail_side,
+                            gap,
+                            stiffness: kb,
+                            damping: cb,
+                            damping_onset: params.ballast.vertical.damping_onset.0,
+                            z,
+                            roll: sr,
+                            arm,
+                        });
+                    }
+                } else {
+                    add_spring(km, &bdofs, &bb, kb);
+                    add_spring(cm, &bdofs, &bb, cb);
+                }
+                let f = if gap > 0.0 { lat.voided_fraction } else { 1.0 };
+                add_diag(km, sy, f * lat.stiffness.0);
+                add_diag(cm, sy, f * lat.damping.0);
+            }
+        }
+
+        gaps
+    }
+}
+
+/// Adds the pads of one rail seat (rail dofs `rd`, sleeper dofs `[y, z,
+/// roll]`, the seat at `arm` from the sleeper's centre): vertical, lateral,
+/// roll, and the rail's rotations against the non-pitching, non-yawing
+/// sleeper.
+fn add_pads(
+    km: &mut Triplets,
+    cm: &mut Triplets,
+    pad: &RailPad,
+    rd: &[Option<usize>; 5],
+    [sy, sz, sr]: [Option<usize>; 3],
+    arm: f64,
+) {
+    // Vertical pad: rail w against the seat z + arm·φ_s.
+    let vdofs = [rd[RailDof::W as usize], sz, sr];
+    let b = [1.0, -1.0, -arm];
+    add_spring(km, &vdofs, &b, pad.vertical.stiffness.0);
+    add_spring(cm, &vdofs, &b, pad.vertical.damping.0);
+    // Lateral pad.
+    let ldofs = [rd[RailDof::V as usize], sy];
+    add_spring(km, &ldofs, &[1.0, -1.0], pad.lateral.stiffness.0);
+    add_spring(cm, &ldofs, &[1.0, -1.0], pad.lateral.damping.0);
+    // Roll pad.
+    let rdofs = [rd[RailDof::Roll as usize], sr];
+    add_spring(km, &rdofs, &[1.0, -1.0], pad.roll.stiffness.0);
+    add_spring(cm, &rdofs, &[1.0, -1.0], pad.roll.damping.0);
+    // Rotations against the non-pitching, non-yawing sleeper.
+    add_diag(
+        km,
+        rd[RailDof::PsiW as usize],
+        pad.rotation_vertical_plane.stiffness.0,
+    );
+    add_diag(
+        cm,
+        rd[RailDof::PsiW as usize],
+        pad.rotation_vertical_plane.damping.0,
+    );
+    add_diag(
+        km,
+        rd[RailDof::PsiV as usize],
+        pad.rotation_horizontal_plane.stiffness.0,
+    );
+    add_diag(
+        cm,
+        rd[RailDof::PsiV as usize],
+        pad.rotation_horizontal_plane.damping.0,
+    );
 }
 
 fn to_arr4(m: &nalgebra::Matrix4<f64>) -> [[f64; 4]; 4] {

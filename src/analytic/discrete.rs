@@ -456,7 +456,7 @@ mod tests {
 
     #[test]
     fn table3_reference_numbers() {
-        // MODEL.md: rail deflection over a sleeper ≈ 1.02 mm, pad force ≈ 47 kN
+        // Table 3 track, 60 kN/mm ballast, 107.5 kN: rail deflection over a sleeper ≈ 1.02 mm, pad force ≈ 47 kN
         let (rail, sup) = table3(60e6);
         let sol = DiscreteTrack::new(&rail, BeamTheory::Timoshenko, &sup)
             .unwrap()

@@ -8,7 +8,7 @@
 //! nominal track, issue 5) and, on a rail of `n` elements per bay, element
 //! nodes at `f_e = n v / d`.
 //!
-//! ## Local compliance under a point load (MODEL.md, pitfalls)
+//! ## Local compliance under a point load
 //!
 //! A load at fraction `ξ` of an element of length `ℓ` (`a = ξℓ`,
 //! `b = (1 − ξ)ℓ`) deflects the beam under it, beyond what the element's
@@ -188,7 +188,7 @@ mod tests {
         let r32 = element_passing_ripple(kc, &rail, 0.65 / 32.0).unwrap();
         let r64 = element_passing_ripple(kc, &rail, 0.65 / 64.0).unwrap();
         assert!((r64 / r32 - 0.5).abs() < 0.01);
-        // of the order of MODEL.md's "about ±2 % at 32 elements per bay"
+        // of the order of ±2 % at 32 elements per bay (without the compliance)
         assert!(r32 > 0.01 && r32 < 0.08, "{r32}");
     }
 }

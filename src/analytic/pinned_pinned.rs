@@ -16,7 +16,7 @@
 //! Euler–Bernoulli: `Ω = q² sqrt(EI/ρA)`.
 //!
 //! On track, the pinned–pinned resonance is the rail vibrating with a
-//! wavelength of two bays, its nodes at the supports (MODEL.md: ~940 Hz for
+//! wavelength of two bays, its nodes at the supports (~940 Hz for
 //! 60E1 at 0.65 m with `κ = 0.4`; seed §3.1.1 quotes 1100–1200 Hz for its
 //! FE rail). The 60E1 numbers: Euler 1210 Hz, Timoshenko 940 Hz (tests).
 
@@ -78,7 +78,7 @@ mod tests {
         let e = frequency(&rail, BeamTheory::EulerBernoulli, 0.65, 1).unwrap();
         // by hand: q = π/0.65, Ω² = EI q⁴/ρA = 5.783e7 → 1210.3 Hz
         assert!((e - 1210.3).abs() < 0.5, "{e}");
-        // MODEL.md: "the pinned–pinned peak at about 940 Hz"
+        // The pinned–pinned peak of 60E1 at 0.65 m, κ = 0.4: about 940 Hz
         assert!((t - 940.0).abs() < 10.0, "{t}");
         assert!(t < e);
     }

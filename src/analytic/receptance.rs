@@ -1,6 +1,5 @@
 //! Harmonic point receptance of an infinite rail on periodic discrete
-//! supports, semi-analytically (seed §3.1.1, Fig. 3; MODEL.md "Track
-//! receptance").
+//! supports, semi-analytically (seed §3.1.1, Fig. 3).
 //!
 //! ## Model
 //!

@@ -1,5 +1,5 @@
 //! Track geometry in plan and cant: straight, transition, circular curve
-//! (seed section 6.3, Table 4; MODEL.md "Curves"), and what it does to a
+//! (seed section 6.3, Table 4), and what it does to a
 //! vehicle in the track-following frame.
 //!
 //! Along the track distance `s` (sleeper 0 at s = 0): straight up to `s₀`,

@@ -24,7 +24,7 @@
 //! - `condense`: the exact condensation of the track onto the nonlinear channels;
 //! - `newton`: what the two Newton systems share (gap rows, suspension, block solve);
 //! - [`vertical`]: the vertical method;
-//! - [`full`]: the full 3D method (contacts, curve frame terms, its Newton system);
+//! - [`full`]: the full 3D method (contacts, curve frame terms, its Newton system and its creep rows);
 //! - [`record`]: the method interface, the recorder, the one result type;
 //! - [`run`]: the time loop, written once;
 //! - [`error`]: failures, the Newton limit, the time-step range;

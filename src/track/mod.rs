@@ -1,6 +1,5 @@
 //! The flexible track: rails as Timoshenko beams on discrete rail pads,
-//! rigid sleepers, ballast springs and voids (seed sections 3 and 5, Table 3;
-//! `../shared/design/MODEL.md`).
+//! rigid sleepers, ballast springs and voids (seed sections 3 and 5, Table 3).
 //!
 //! - [`params`]: the track file (seed Table 3) and its validation;
 //! - [`beam`]: the Timoshenko and torsion rail elements and their shape functions;

@@ -1,6 +1,6 @@
 //! The independent reference solutions checked against each other and
 //! against the published reference figures for the seed's Table 3 track
-//! (MODEL.md, "Track" and "Pitfalls"). Run with `--nocapture` to see the
+//! (static deflection, receptance peaks, pinned–pinned frequency). Run with `--nocapture` to see the
 //! reference numbers.
 
 use voidtrack::analytic::{
@@ -22,7 +22,7 @@ fn vertical(kb: f64) -> DiscreteSupport {
 
 #[test]
 fn table3_static_reference_figures() {
-    // MODEL.md: 60 kN/mm ballast, 107.5 kN: rail deflection over a sleeper
+    // Table 3 track, 60 kN/mm ballast, 107.5 kN: rail deflection over a sleeper
     // ≈ 1.02 mm and pad force ≈ 47 kN.
     let rail = reference::rail_60e1_vertical();
     println!("ballast  w_over_sleeper  pad_force  pad_i±1  w_midspan(load there)  L     1.25πL");
@@ -81,7 +81,7 @@ fn low_frequency_receptance_is_the_independent_static_compliance() {
 
 #[test]
 fn table3_receptance_peaks() {
-    // MODEL.md: with Table 3's heavy damping the lower resonances are broad:
+    // With Table 3's heavy damping the lower resonances are broad:
     // a broad maximum in the 40–60 Hz range above a sleeper (60 kN/mm) and
     // the pinned–pinned peak at about 940 Hz at mid-span (an independent
     // Green's-function solution of the same data). Reported, not tuned.

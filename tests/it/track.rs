@@ -62,7 +62,7 @@ fn point_load_matches_beam_on_elastic_foundation() {
 
 #[test]
 fn reference_figures_of_the_common_vertical_problem() {
-    // MODEL.md: Table 3 track, 60 kN/mm ballast, 107.5 kN over a sleeper:
+    // Table 3 track, 60 kN/mm ballast, 107.5 kN over a sleeper:
     // rail deflection ≈ 1.02 mm and pad force ≈ 47 kN; track self-weight
     // preload ≈ 1.9 kN per sleeper end.
     let p = seed_track();

@@ -48,7 +48,7 @@ use super::study::{BUILD, PROGRAM, Plan, PlannedCase, StudyMeta};
 use crate::case::CaseOutput;
 use crate::case::files::{WHEELS_FILE, read_summary};
 use crate::frame::Rail;
-use crate::reduce::Measure;
+use crate::quantity::Quantity;
 use crate::table::{TableError, read_parquet, write_csv, write_parquet};
 use polars::prelude::*;
 use std::path::{Path, PathBuf};
@@ -112,7 +112,7 @@ pub fn write_case_list(out: &Path, plan: &Plan) -> Result<(), PipelineError> {
 #[derive(Clone, Debug, Default)]
 struct MaxRow {
     scope: &'static str,
-    measure: Option<Measure>,
+    measure: Option<Quantity>,
     value: f64,
     sleeper: Option<u32>,
     wheel: Option<u32>,
@@ -165,8 +165,8 @@ pub fn case_frame(
         "error" => vec![error; n],
         "wall_time_s" => vec![wall_time_s; n],
         "scope" => rows.iter().map(|r| (!r.scope.is_empty()).then_some(r.scope)).collect::<Vec<_>>(),
-        "quantity" => rows.iter().map(|r| r.measure.map(Measure::key)).collect::<Vec<_>>(),
-        "unit" => rows.iter().map(|r| r.measure.map(Measure::unit)).collect::<Vec<_>>(),
+        "quantity" => rows.iter().map(|r| r.measure.map(Quantity::key)).collect::<Vec<_>>(),
+        "unit" => rows.iter().map(|r| r.measure.map(Quantity::unit)).collect::<Vec<_>>(),
         "max_value" => rows.iter().map(|r| r.measure.map(|_| r.value)).collect::<Vec<_>>(),
         "sleeper" => rows.iter().map(|r| r.sleeper).collect::<Vec<_>>(),
         "wheel" => rows.iter().map(|r| r.wheel).collect::<Vec<_>>(),
@@ -205,7 +205,7 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
             gap_mm: None,
         });
     }
-    let (wheel_quantities, sleeper_quantities): (Vec<Measure>, Vec<Measure>) =
+    let (wheel_quantities, sleeper_quantities): (Vec<Quantity>, Vec<Quantity>) =
         r.quantities().iter().partition(|m| m.of_wheel());
     // Per rail: (measure, rail) -> the largest row so far.
     let mut per_rail: Vec<MaxRow> = Vec::new();

@@ -35,9 +35,6 @@
 //! - [`moving_track`]: the seed's standard moving-track model;
 //! - [`stability`]: the critical (hunting) speed and equivalent conicity.
 
-// TEMP: for the redesign's parallel branches; removed at merge
-pub use crate::case;
-
 pub(crate) mod condense;
 pub mod contact_law;
 pub mod curve;

@@ -16,7 +16,8 @@ use voidtrack::pipeline::plan::Study;
 use voidtrack::pipeline::site::Site;
 use voidtrack::pipeline::stages::{self, RunOutcome, RunPaths, Stage};
 use voidtrack::pipeline::sweep::{Shard, SweepSummary};
-use voidtrack::reduce::{Measure, Tables};
+use voidtrack::quantity::Quantity;
+use voidtrack::reduce::Tables;
 use voidtrack::table::read_parquet;
 
 /// Four cases: one void and its nominal twin at two speeds.
@@ -247,7 +248,7 @@ fn quick_study_runs_end_to_end_with_tables_report_and_plots() {
     ] {
         assert!(names.iter().any(|n| n == c), "column {c} in {names:?}");
     }
-    assert_eq!(t.maxima.height(), 2 * Measure::SIMULATED.len());
+    assert_eq!(t.maxima.height(), 2 * Quantity::SIMULATED.len());
     let unique = t
         .maxima
         .clone()
@@ -278,7 +279,7 @@ fn quick_study_runs_end_to_end_with_tables_report_and_plots() {
         .iter()
         .collect();
     for (q, u) in q.iter().zip(&unit) {
-        assert_eq!(Measure::from_key(q.unwrap()).unwrap().unit(), u.unwrap());
+        assert_eq!(Quantity::from_key(q.unwrap()).unwrap().unit(), u.unwrap());
     }
     // increase = 100 (voided / nominal - 1), nominal rows have none.
     let voided: Vec<Option<bool>> = t
@@ -1024,7 +1025,7 @@ fn a_curved_study_gives_per_rail_lateral_tables_and_the_curving_figures() {
 
     // maxima: the lateral quantities added, rails labelled high/low.
     let q = col_str(&t.maxima, "quantity");
-    for m in Measure::SIMULATED.iter().chain(&Measure::LATERAL) {
+    for m in Quantity::SIMULATED.iter().chain(&Quantity::LATERAL) {
         let n = q.iter().filter(|x| x.as_deref() == Some(m.key())).count();
         assert_eq!(n, 2, "{} in maxima", m.key());
     }

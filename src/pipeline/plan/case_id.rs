@@ -8,9 +8,9 @@
 //! the id. The build fingerprint is not part of it (see [`super::BUILD`]).
 
 use super::meta::PROGRAM;
+use crate::case::CaseFile;
 use crate::config::ConfigError;
 use crate::embedded::{Kind, resolve_in};
-use crate::solver::case::CaseFile;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 

@@ -42,9 +42,9 @@ pub(crate) use crate::config::top_level_key;
 pub(crate) use case_id::hex;
 
 use super::PipelineError;
+use crate::case::CaseFile;
 use crate::config::{ConfigError, parse_yaml};
 use crate::embedded::{self, Kind, resolve_in};
-use crate::solver::case::CaseFile;
 use crate::standards::{Radius, Standard};
 use crate::track::TrackParams;
 use crate::units::Length;

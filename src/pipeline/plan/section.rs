@@ -10,9 +10,9 @@
 //! with the study's gap, or the measurements as they are.
 
 use super::file::{GenerateSpec, LayoutSpec};
+use crate::case::{VoidEnd, VoidSpec};
 use crate::config::ConfigError;
 use crate::pipeline::PipelineError;
-use crate::solver::case::{VoidEnd, VoidSpec};
 use crate::standards::layout::parse_pattern;
 use crate::standards::{Context, GenerateRequest, Layout, Radius, Sleeper, Standard, generate};
 use crate::units::Length;

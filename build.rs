@@ -1,15 +1,16 @@
 //! Build script: a fingerprint of the source that computes results.
 //!
 //! `VOIDTRACK_SOURCE_FINGERPRINT` is a 64-bit FNV-1a hash of every file
-//! under `src/` (paths and contents, in sorted order) except `src/report/`
-//! and `src/cli/`, which only draw and parse, and of `Cargo.lock` (the
-//! dependency versions). A results folder records it per case, and a rerun
-//! of a study repeats a finished case whose fingerprint differs, so a
-//! changed solver never leaves stale results in a report.
+//! under `src/` (paths and contents, in sorted order) except `src/report/`,
+//! `src/verdict/` and `src/cli/`, which only draw, judge the reduced tables
+//! and parse (nothing of theirs is stored in a case's results), and of
+//! `Cargo.lock` (the dependency versions). A results folder records it per
+//! case, and a rerun of a study repeats a finished case whose fingerprint
+//! differs, so a changed solver never leaves stale results in a report.
 
 use std::path::{Path, PathBuf};
 
-const SKIP: [&str; 2] = ["src/report", "src/cli"];
+const SKIP: [&str; 3] = ["src/report", "src/verdict", "src/cli"];
 
 fn files(dir: &Path, out: &mut Vec<PathBuf>) {
     let Ok(entries) = std::fs::read_dir(dir) else {

@@ -38,3 +38,4 @@ pub mod table;
 pub mod track;
 pub mod units;
 pub mod vehicle;
+pub mod verdict;

@@ -1,5 +1,7 @@
 //! Tables as files: Parquet (polars) and CSV, always written atomically
-//! (see [`crate::fsio`]), and read back for the reduction stage.
+//! (see [`crate::fsio`]), and read back for the reduction stage; and the
+//! columns of a table read into plain vectors ([`f64s`], [`strs`],
+//! [`bools`]) for the verdicts and the report.
 
 use crate::fsio::{FileError, write_atomic};
 use polars::prelude::*;
@@ -69,6 +71,23 @@ pub fn read_parquet(path: &Path) -> Result<DataFrame, TableError> {
         .map_err(|e| polars_err(path, e))
 }
 
+/// Column `name` cast to f64, nulls as `None`.
+pub fn f64s(df: &DataFrame, name: &str) -> PolarsResult<Vec<Option<f64>>> {
+    let c = df.column(name)?.cast(&DataType::Float64)?;
+    Ok(c.f64()?.iter().collect())
+}
+
+/// Column `name` cast to text, nulls as `None`.
+pub fn strs(df: &DataFrame, name: &str) -> PolarsResult<Vec<Option<String>>> {
+    let c = df.column(name)?.cast(&DataType::String)?;
+    Ok(c.str()?.iter().map(|s| s.map(str::to_string)).collect())
+}
+
+/// Boolean column `name`, nulls as `None`.
+pub fn bools(df: &DataFrame, name: &str) -> PolarsResult<Vec<Option<bool>>> {
+    Ok(df.column(name)?.bool()?.iter().collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -85,5 +104,20 @@ mod tests {
         write_csv(&c, &mut df).unwrap();
         let text = std::fs::read_to_string(&c).unwrap();
         assert!(text.starts_with("time_s,force_kn\n"), "{text}");
+    }
+
+    #[test]
+    fn columns_read_as_plain_vectors() {
+        let df = df!(
+            "n" => [Some(1u32), None],
+            "s" => [Some("a"), None],
+            "b" => [Some(true), None],
+        )
+        .unwrap();
+        assert_eq!(f64s(&df, "n").unwrap(), [Some(1.0), None]);
+        assert_eq!(strs(&df, "s").unwrap(), [Some("a".to_string()), None]);
+        assert_eq!(strs(&df, "n").unwrap(), [Some("1".to_string()), None]);
+        assert_eq!(bools(&df, "b").unwrap(), [Some(true), None]);
+        assert!(f64s(&df, "missing").is_err());
     }
 }

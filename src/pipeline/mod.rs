@@ -56,6 +56,9 @@ pub enum PipelineError {
     /// The report.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
+    /// A verdict (limit checks, compliance, the recommended speed).
+    #[error(transparent)]
+    Verdict(#[from] crate::verdict::VerdictError),
     /// A results folder that does not hold what it should.
     #[error("{0}")]
     Results(String),
@@ -76,7 +79,7 @@ pub fn report_input(
         &meta.standard,
         base,
     )?)?;
-    let limits = crate::reduce::limits::Limits::resolve(&meta.limits, base)?;
+    let limits = crate::verdict::Limits::resolve(&meta.limits, base)?;
     let radius = meta
         .radius
         .parse()

@@ -48,12 +48,13 @@ use super::study::{LayoutSpec, Study, StudyFile, hex, top_level_key};
 use super::sweep::{Event, Shard, SweepSummary, simulate};
 use crate::config::{ConfigError, parse_yaml};
 use crate::embedded::{self, Kind};
-use crate::reduce::limits::Limits;
 use crate::reduce::{Measure, reduce};
 use crate::solver::case::MAX_CANT;
 use crate::standards::layout::is_pattern;
 use crate::standards::{Context, Layout, Radius, Site as StdSite, Standard};
+use crate::table::{f64s, strs};
 use crate::units::{Length, Speed, Stiffness};
+use crate::verdict::Limits;
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -439,16 +440,6 @@ pub struct Assessment {
     pub cases_run: usize,
     /// Wall time of the simulations, s.
     pub simulation_wall_time_s: f64,
-}
-
-fn f64s(df: &DataFrame, name: &str) -> PolarsResult<Vec<Option<f64>>> {
-    let c = df.column(name)?.cast(&DataType::Float64)?;
-    Ok(c.f64()?.iter().collect())
-}
-
-fn strs(df: &DataFrame, name: &str) -> PolarsResult<Vec<Option<String>>> {
-    let c = df.column(name)?.cast(&DataType::String)?;
-    Ok(c.str()?.iter().map(|s| s.map(str::to_string)).collect())
 }
 
 fn polars(e: PolarsError) -> PipelineError {

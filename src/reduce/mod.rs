@@ -56,7 +56,9 @@
 //! applied as column functions.) Outputs are sorted, so they do not depend
 //! on the thread count.
 
-pub mod limits;
+/// The engineering limits moved to [`crate::verdict::limits`]; this path
+/// stays for one release, for the redesign's parallel branches.
+pub use crate::verdict::limits;
 
 use crate::table::{TableError, read_parquet, write_csv, write_parquet};
 use polars::prelude::*;

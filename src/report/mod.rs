@@ -24,13 +24,13 @@ pub mod doc;
 pub mod plot;
 
 use crate::fsio::{FileError, write_bytes_atomic};
-use crate::reduce::limits::Limits;
 use crate::reduce::{Law, Measure, Tables};
 use crate::standards::check::ranges;
 use crate::standards::{Context, Layout, Radius, Site, Standard, StandardError};
-use crate::table::{TableError, write_csv};
+use crate::table::{TableError, bools, f64s, strs, write_csv};
 use crate::track::receptance::{Direction, Excitation, Position, peaks, receptance};
 use crate::track::{TrackOptions, TrackParams};
+use crate::verdict::{Limits, VerdictError};
 use doc::{Block, Cell};
 use plot::{Chart, Line, Marker, Series, colour};
 use polars::prelude::*;
@@ -58,6 +58,9 @@ pub enum ReportError {
     /// The track model (receptance).
     #[error(transparent)]
     Track(#[from] crate::track::TrackError),
+    /// A verdict (the limit checks).
+    #[error(transparent)]
+    Verdict(#[from] VerdictError),
 }
 
 impl From<PolarsError> for ReportError {
@@ -165,22 +168,6 @@ pub const SEED_TANGENT: [SeedFinding; 4] = [
         range_pct: (22.0, 42.0),
     },
 ];
-
-// ---- reading table columns (presentation only) ----
-
-fn f64s(df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
-    let c = df.column(name)?.cast(&DataType::Float64)?;
-    Ok(c.f64()?.iter().collect())
-}
-
-fn strs(df: &DataFrame, name: &str) -> Result<Vec<Option<String>>, ReportError> {
-    let c = df.column(name)?.cast(&DataType::String)?;
-    Ok(c.str()?.iter().map(|s| s.map(str::to_string)).collect())
-}
-
-fn bools(df: &DataFrame, name: &str) -> Result<Vec<Option<bool>>, ReportError> {
-    Ok(df.column(name)?.bool()?.iter().collect())
-}
 
 fn fmt_opt(v: Option<f64>, digits: usize) -> String {
     match v {
@@ -775,12 +762,12 @@ fn curving_section(
             ));
             let hi = max_y(&chart, l.max);
             chart.y_range = Some((0f64.min(min_y(&chart)), hi * 1.1));
-            let (g, mu) = crate::reduce::limits::NADAL_SHIPPED;
+            let (g, mu) = crate::verdict::limits::NADAL_SHIPPED;
             caption.push_str(&format!(
                 ", with the Nadal limit {} of `{}` (seed section 7.3.1: 1.2; Nadal's (tan γ − μ)/(1 + μ·tan γ) at γ = {g}°, μ = {mu} gives {:.2}).",
                 trim(l.max),
                 input.limits.origin,
-                crate::reduce::limits::nadal_limit(g.to_radians(), mu)
+                crate::verdict::limits::nadal_limit(g.to_radians(), mu)
             ));
         } else {
             caption.push_str(" (the limits file has no Y/Q limit).");
@@ -1340,7 +1327,7 @@ struct CaseMaxima {
 /// A column of f64 values, or nulls when the table predates it.
 fn f64s_or_null(df: &DataFrame, name: &str) -> Result<Vec<Option<f64>>, ReportError> {
     if df.column(name).is_ok() {
-        f64s(df, name)
+        Ok(f64s(df, name)?)
     } else {
         Ok(vec![None; df.height()])
     }
@@ -2023,10 +2010,7 @@ fn limits_section(
     input: &ReportInput,
     maxima: &DataFrame,
 ) -> Result<(Vec<Block>, DataFrame, usize), ReportError> {
-    let checks = input
-        .limits
-        .check(maxima)
-        .map_err(|e| ReportError::Polars(e.to_string()))?;
+    let checks = input.limits.check(maxima)?;
     let ids = strs(&checks, "case_id")?;
     let names = strs(&checks, "case_name")?;
     let lid = strs(&checks, "limit_id")?;

@@ -32,9 +32,10 @@
 //! γ = 70° and μ = 0.36 give 1.20, the value the seed quotes (section 7.3.1)
 //! and `standards/limits.yaml` holds.
 
-use super::{Measure, ReduceError, perr};
+use super::{VerdictError, polars};
 use crate::config::{ConfigError, parse_yaml};
 use crate::embedded::{Kind, Source};
+use crate::quantity::Quantity;
 use crate::units::parse_quantity;
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -52,7 +53,7 @@ struct LimitsFile {
 #[serde(deny_unknown_fields)]
 struct LimitSpec {
     id: String,
-    quantity: Measure,
+    quantity: Quantity,
     max: serde_yaml::Value,
     name: String,
     source: String,
@@ -66,8 +67,8 @@ pub struct Limit {
     /// Short id.
     pub id: String,
     /// The quantity it limits.
-    pub quantity: Measure,
-    /// The limit in the quantity's table unit ([`Measure::unit`]).
+    pub quantity: Quantity,
+    /// The limit in the quantity's table unit ([`Quantity::unit`]).
     pub max: f64,
     /// What it is.
     pub name: String,
@@ -192,8 +193,8 @@ impl Limits {
     /// row per case and limit, the maxima columns and `limit_id,
     /// limit_value, limit_unit, limit_name, limit_source, utilisation_pct,
     /// pass`.
-    pub fn check(&self, maxima: &DataFrame) -> Result<DataFrame, ReduceError> {
-        let limits = self.frame().map_err(perr("limit checks"))?;
+    pub fn check(&self, maxima: &DataFrame) -> Result<DataFrame, VerdictError> {
+        let limits = self.frame().map_err(polars("the limit checks"))?;
         maxima
             .clone()
             .lazy()
@@ -209,7 +210,7 @@ impl Limits {
             ])
             .sort(["case_index", "limit_id"], SortMultipleOptions::default())
             .collect()
-            .map_err(perr("limit checks"))
+            .map_err(polars("the limit checks"))
     }
 }
 
@@ -243,7 +244,7 @@ mod tests {
         let shipped = l
             .limits
             .iter()
-            .find(|x| x.quantity == Measure::DerailmentQuotient)
+            .find(|x| x.quantity == Quantity::DerailmentQuotient)
             .unwrap()
             .max;
         let nadal = nadal_limit(g.to_radians(), mu);
@@ -260,9 +261,9 @@ mod tests {
     fn shipped_limits_parse_with_sources() {
         let l = Limits::resolve("limits", None).unwrap();
         assert!(l.limits.len() >= 4);
-        for q in Measure::SIMULATED
+        for q in Quantity::SIMULATED
             .into_iter()
-            .chain([Measure::DerailmentQuotient])
+            .chain([Quantity::DerailmentQuotient])
         {
             assert!(l.limits.iter().any(|x| x.quantity == q), "a limit on {q:?}");
         }
@@ -270,7 +271,7 @@ mod tests {
         let nadal = l
             .limits
             .iter()
-            .find(|x| x.quantity == Measure::DerailmentQuotient)
+            .find(|x| x.quantity == Quantity::DerailmentQuotient)
             .unwrap();
         assert_eq!(nadal.max, 1.2, "the Nadal limit the seed quotes");
     }

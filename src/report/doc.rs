@@ -1,7 +1,9 @@
 //! A small document model written twice: as Markdown (`report.md`, the
 //! figures as linked SVG files) and as one self-contained HTML page
-//! (`index.html`, the figures inline as SVG, no scripts, no external files).
+//! (`index.html`, the figures inline as SVG, no scripts, no external files);
+//! and the [`Draft`] the report's sections add their blocks and figures to.
 
+use super::plot::{Chart, PlotError, svg};
 use std::fmt::Write as _;
 
 /// A table cell with an optional verdict class.
@@ -67,6 +69,40 @@ pub enum Block {
         /// Caption.
         caption: String,
     },
+}
+
+/// A document being written: its blocks, and the SVG of each figure, to be
+/// written next to it.
+#[derive(Clone, Debug, Default)]
+pub struct Draft {
+    /// The blocks, in order.
+    pub blocks: Vec<Block>,
+    /// Each figure's file name and SVG text, in order.
+    pub figures: Vec<(String, String)>,
+}
+
+impl Draft {
+    /// Adds a block.
+    pub fn push(&mut self, block: Block) {
+        self.blocks.push(block);
+    }
+
+    /// Adds blocks.
+    pub fn extend(&mut self, blocks: impl IntoIterator<Item = Block>) {
+        self.blocks.extend(blocks);
+    }
+
+    /// Draws `chart` as figure `file` with `caption`.
+    pub fn figure(&mut self, file: &str, chart: &Chart, caption: String) -> Result<(), PlotError> {
+        let svg = svg(chart)?;
+        self.figures.push((file.to_string(), svg.clone()));
+        self.blocks.push(Block::Figure {
+            file: file.to_string(),
+            svg,
+            caption,
+        });
+        Ok(())
+    }
 }
 
 fn md_escape_cell(s: &str) -> String {

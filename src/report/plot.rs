@@ -1,5 +1,6 @@
 //! Charts as SVG with plotters: scatter and line series on linear or
-//! logarithmic axes, axes labelled with units, a legend.
+//! logarithmic axes, axes labelled with units, a legend; and the extent of
+//! a chart's data ([`max_y`], [`min_y`]) the sections set their ranges by.
 //!
 //! The SVG backend writes text as `<text>` elements, so no font files are
 //! read (plotters is built without font-kit); the viewer's sans-serif font
@@ -19,6 +20,22 @@ pub const PALETTE: [RGBColor; 7] = [
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
 ];
+
+/// Grey for reference lines.
+pub const GREY: RGBColor = RGBColor(120, 120, 120);
+
+/// Lighter grey for the low-rail nominal points.
+pub const LIGHT_GREY: RGBColor = RGBColor(170, 170, 170);
+
+/// A chart that could not be drawn.
+#[derive(Debug, thiserror::Error)]
+#[error("plotting `{title}`: {message}")]
+pub struct PlotError {
+    /// The chart's title.
+    pub title: String,
+    /// plotters' message.
+    pub message: String,
+}
 
 /// The colour of series `i`.
 pub fn colour(i: usize) -> RGBColor {
@@ -399,8 +416,26 @@ fn densify(p: &[(f64, f64)]) -> Vec<(f64, f64)> {
     out
 }
 
+/// The largest finite y of the chart's points, at least `floor`.
+pub fn max_y(c: &Chart, floor: f64) -> f64 {
+    c.series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .filter(|v| v.is_finite())
+        .fold(floor, f64::max)
+}
+
+/// The smallest finite y of the chart's points, at most 0.
+pub fn min_y(c: &Chart) -> f64 {
+    c.series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::min)
+}
+
 /// The chart as an SVG document.
-pub fn svg(c: &Chart) -> Result<String, String> {
+pub fn svg(c: &Chart) -> Result<String, PlotError> {
     let xs = c.series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
     let ys = c.series.iter().flat_map(|s| s.points.iter().map(|p| p.1));
     let (x0, x1) = c.x_range.unwrap_or_else(|| data_range(xs, c.log_x));
@@ -423,7 +458,10 @@ pub fn svg(c: &Chart) -> Result<String, String> {
             (false, true) => draw(&root, c, x0..x1, (y0..y1).log_scale()),
             (true, true) => draw(&root, c, (x0..x1).log_scale(), (y0..y1).log_scale()),
         };
-        r.map_err(|e| format!("plotting `{}`: {e}", c.title))?;
+        r.map_err(|message| PlotError {
+            title: c.title.clone(),
+            message,
+        })?;
     }
     Ok(out)
 }

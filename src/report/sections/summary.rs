@@ -1,0 +1,132 @@
+//! The opening of the report: the study in one paragraph (its cases by
+//! status, voided and nominal, its standard, limits and sites, the program
+//! and the command that regenerates the report) and the cases that failed.
+
+use crate::report::doc::{Block, Draft};
+use crate::report::error::ReportError;
+use crate::report::input::ReportInput;
+use crate::standards::Radius;
+use crate::table::{bools, f64s, strs};
+use polars::prelude::*;
+use std::collections::BTreeMap;
+
+/// The heading, the study in one paragraph and the failed cases.
+pub fn section(
+    doc: &mut Draft,
+    input: &ReportInput,
+    cases: &DataFrame,
+    statuses: &BTreeMap<String, usize>,
+    sites: &[Radius],
+) -> Result<(), ReportError> {
+    let n_cases: usize = statuses.values().sum();
+    doc.push(Block::Heading(1, input.title.clone()));
+    if !input.description.is_empty() {
+        doc.push(Block::Para(input.description.clone()));
+    }
+    let voided_n = voided_count(cases)?;
+    doc.push(Block::Para(format!(
+        "Study `{}` (`{}`): {n_cases} cases, {voided_n} voided and {} nominal; {}. Standard `{}`, limits `{}`, {}. Program {}. Regenerate with `{}`.",
+        input.study,
+        input.origin,
+        n_cases - voided_n,
+        statuses
+            .iter()
+            .map(|(k, v)| format!("{v} {k}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        input.standard.name,
+        input.limits.name,
+        match sites[..] {
+            [Radius::Tangent] => "tangent track".to_string(),
+            [r] => format!("radius {r}"),
+            _ => format!(
+                "{} (each case checked against the standard at its own radius)",
+                sites
+                    .iter()
+                    .map(|r| match r {
+                        Radius::Tangent => "tangent track".to_string(),
+                        r => format!("radius {r}"),
+                    })
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        },
+        input.program,
+        input.command
+    )));
+    if let Some(errors) = failed_cases(cases)? {
+        doc.push(Block::Heading(2, "Failed cases".into()));
+        doc.push(Block::List(errors));
+    }
+    Ok(())
+}
+
+/// The number of voided cases.
+pub fn voided_count(cases: &DataFrame) -> Result<usize, ReportError> {
+    Ok(bools(cases, "voided")?
+        .iter()
+        .filter(|v| **v == Some(true))
+        .count())
+}
+
+/// Cases by status (`ok`, `error`, `missing`).
+pub fn status_counts(cases: &DataFrame) -> Result<BTreeMap<String, usize>, ReportError> {
+    let counts = cases
+        .clone()
+        .lazy()
+        .group_by([col("status")])
+        .agg([len().alias("n")])
+        .sort(["status"], SortMultipleOptions::default())
+        .collect()?;
+    Ok(strs(&counts, "status")?
+        .into_iter()
+        .zip(f64s(&counts, "n")?)
+        .map(|(s, n)| (s.unwrap_or_default(), n.unwrap_or(0.0) as usize))
+        .collect())
+}
+
+fn failed_cases(cases: &DataFrame) -> Result<Option<Vec<String>>, ReportError> {
+    let status = strs(cases, "status")?;
+    let names = strs(cases, "case_name")?;
+    let errors = strs(cases, "error")?;
+    let ids = strs(cases, "case_id")?;
+    let list: Vec<String> = (0..cases.height())
+        .filter(|&i| status[i].as_deref() != Some("ok"))
+        .map(|i| {
+            format!(
+                "`{}` {} ({}): {}",
+                ids[i].clone().unwrap_or_default(),
+                names[i].clone().unwrap_or_default(),
+                status[i].clone().unwrap_or_default(),
+                errors[i].clone().unwrap_or_else(|| "no result file".into())
+            )
+        })
+        .collect();
+    Ok((!list.is_empty()).then_some(list))
+}
+
+/// The sites of the cases: each case's own radius, or the study's for the
+/// cases that set none; distinct, in ascending order (tangent first).
+pub fn case_sites(input: &ReportInput, cases: &DataFrame) -> Result<Vec<Radius>, ReportError> {
+    let mut radii: Vec<Radius> = Vec::new();
+    let values = if cases.column("radius_m").is_ok() {
+        f64s(cases, "radius_m")?
+    } else {
+        vec![None; cases.height()]
+    };
+    for r in values {
+        let site = r.map_or(input.radius, Radius::curve_m);
+        if !radii.contains(&site) {
+            radii.push(site);
+        }
+    }
+    if radii.is_empty() {
+        radii.push(input.radius);
+    }
+    let key = |r: &Radius| match r {
+        Radius::Tangent => 0.0,
+        Radius::Curve(l) => l.0,
+    };
+    radii.sort_by(|a, b| key(a).total_cmp(&key(b)));
+    Ok(radii)
+}

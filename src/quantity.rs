@@ -2,7 +2,8 @@
 //! vocabulary for stage 2 (the result rows), stage 3 (the tables), stage 4
 //! (the report) and the limits. Each has its key in tables and files, its
 //! table unit and SI scale, the dimension a limit on it must have, and its
-//! words for reports.
+//! words for reports; and [`trim_number`], how tables and reports write a
+//! plain number.
 
 use serde::{Deserialize, Serialize};
 
@@ -160,5 +161,31 @@ impl Quantity {
             Quantity::LateralBallastForce => "per sleeper end",
             Quantity::RailLateralStress => "rail foot edge, lateral bending",
         }
+    }
+}
+
+/// A number as tables and reports write it: at most six decimals, without
+/// trailing zeros (`1200`, `0.36`, `-0` as `0`).
+pub fn trim_number(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_trimmed() {
+        assert_eq!(trim_number(1200.0), "1200");
+        assert_eq!(trim_number(0.36), "0.36");
+        assert_eq!(trim_number(1.2000001), "1.2");
+        assert_eq!(trim_number(-0.0), "0");
+        assert_eq!(trim_number(-1e-9), "0");
     }
 }

@@ -71,7 +71,8 @@ pub fn report_input(
     command: String,
 ) -> Result<crate::report::ReportInput, PipelineError> {
     use crate::embedded::Kind;
-    use crate::report::{ReportInput, ReportLayout, ReportTrack};
+    use crate::report::{ReportInput, ReportTrack};
+    use crate::verdict::{Criteria, compliance::StudyLayout};
     let base = meta.base_dir.as_ref().map(std::path::PathBuf::from);
     let base = base.as_deref();
     let standard = crate::standards::Standard::load(&crate::embedded::resolve_in(
@@ -88,7 +89,7 @@ pub fn report_input(
         .layouts
         .iter()
         .map(|l| {
-            Ok(ReportLayout {
+            Ok(StudyLayout {
                 name: l.name.clone(),
                 source: l.source.clone(),
                 layout: l.checked.layout()?,
@@ -114,9 +115,11 @@ pub fn report_input(
         description: meta.description.clone(),
         origin: meta.origin.clone(),
         program: meta.program.clone(),
-        standard,
-        radius,
-        limits,
+        criteria: Criteria {
+            standard,
+            radius,
+            limits,
+        },
         layouts,
         track,
         command,

@@ -25,9 +25,12 @@ pub fn speed_text(kmh: f64, mph: f64) -> String {
     format!("{mph:.0} mph ({kmh:.0} km/h)")
 }
 
-/// A number without trailing zeros (`1200`, `1.2`).
-pub fn trim(v: f64) -> String {
-    crate::standards::trim_number(v)
+/// A site as the standard names it: `tangent`, or the radius (`1200 m`).
+pub fn site_text(radius_m: Option<f64>) -> String {
+    match radius_m {
+        None => "tangent".into(),
+        Some(r) => format!("{} m", crate::quantity::trim_number(r)),
+    }
 }
 
 /// The smallest and largest of some values, as "a to b".

@@ -21,13 +21,10 @@ pub enum ReportError {
     /// A figure.
     #[error(transparent)]
     Plot(#[from] PlotError),
-    /// The standard.
-    #[error(transparent)]
-    Standard(#[from] crate::standards::StandardError),
     /// The track model (receptance).
     #[error(transparent)]
     Track(#[from] crate::track::TrackError),
-    /// A verdict (the limit checks).
+    /// A verdict (compliance, the limit checks).
     #[error(transparent)]
     Verdict(#[from] VerdictError),
 }

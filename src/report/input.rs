@@ -1,20 +1,10 @@
 //! What the report says about a study besides its tables: the study's
-//! words, its standard, limits and layouts, and its track.
+//! words, what its verdicts are decided on (standard, radius, limits,
+//! layouts), and its track.
 
-use crate::standards::{Layout, Radius, Standard};
 use crate::track::TrackParams;
-use crate::verdict::Limits;
-
-/// A layout of the study, as checked against the standard.
-#[derive(Clone, Debug)]
-pub struct ReportLayout {
-    /// Name.
-    pub name: String,
-    /// Where it came from.
-    pub source: String,
-    /// The layout.
-    pub layout: Layout,
-}
+use crate::verdict::Criteria;
+use crate::verdict::compliance::StudyLayout;
 
 /// The track of the study, for the receptance figure.
 #[derive(Clone, Debug)]
@@ -42,14 +32,11 @@ pub struct ReportInput {
     pub origin: String,
     /// The program that ran the cases.
     pub program: String,
-    /// The sleeper standard.
-    pub standard: Standard,
-    /// Where the layouts lie.
-    pub radius: Radius,
-    /// The engineering limits.
-    pub limits: Limits,
+    /// The standard, the study's radius and the engineering limits its
+    /// verdicts are decided on.
+    pub criteria: Criteria,
     /// The layouts.
-    pub layouts: Vec<ReportLayout>,
+    pub layouts: Vec<StudyLayout>,
     /// The track (receptance figure), when it could be read.
     pub track: Option<ReportTrack>,
     /// The command that regenerates the report.

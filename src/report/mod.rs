@@ -45,12 +45,12 @@ pub mod plot;
 pub mod sections;
 
 pub use error::ReportError;
-pub use input::{ReportInput, ReportLayout, ReportTrack};
+pub use input::{ReportInput, ReportTrack};
 
 use crate::fsio::{FileError, write_bytes_atomic};
 use crate::reduce::Tables;
-use crate::standards::Radius;
 use crate::table::write_csv;
+use crate::verdict::compliance::of_layouts;
 use doc::Draft;
 use polars::prelude::*;
 use sections::{
@@ -82,15 +82,12 @@ pub fn write(
     let mut files = Vec::new();
     let mut draft = Draft::default();
     let statuses = summary::status_counts(&tables.cases)?;
-    let sites = summary::case_sites(input, &tables.cases)?;
-    summary::section(&mut draft, input, &tables.cases, &statuses, &sites)?;
+    let layouts = of_layouts(&input.criteria, &input.layouts, &tables.cases)?;
+    summary::section(&mut draft, input, &tables.cases, &statuses, &layouts)?;
+    let df = compliance::section(&mut draft, &layouts)?;
+    write_table(out, "compliance", df, &mut files)?;
 
-    // Layouts against the standard.
-    let (compliance_blocks, compliance_df) = compliance::compliance(input, &sites)?;
-    draft.extend(compliance_blocks);
-    write_table(out, "compliance", compliance_df, &mut files)?;
-
-    let curved = sites.iter().any(|r| *r != Radius::Tangent);
+    let curved = layouts.sites.iter().any(Option::is_some);
     if summary::voided_count(&tables.cases)? > 0 {
         voids::section(&mut draft, input, tables)?;
         trends::section(&mut draft, input, tables, curved)?;

@@ -32,7 +32,7 @@
 //! γ = 70° and μ = 0.36 give 1.20, the value the seed quotes (section 7.3.1)
 //! and `standards/limits.yaml` holds.
 
-use super::{VerdictError, polars};
+use super::error::{VerdictError, polars};
 use crate::config::{ConfigError, parse_yaml};
 use crate::embedded::{Kind, Source};
 use crate::quantity::Quantity;

@@ -1,39 +1,36 @@
-//! Pass or fail, decided once: the verdicts on a study's reduced tables
-//! that the report (stage 4) draws and `voidtrack assess` prints.
+//! Pass or fail, decided once: the verdicts on a study's layouts and
+//! reduced tables that the report (stage 4) draws and `voidtrack assess`
+//! prints.
 //!
 //! - [`limits`]: the engineering limits as data, and the check of the
-//!   simulated maxima against them (`max_value <= limit`).
+//!   simulated maxima against them (`max_value <= limit`);
+//! - [`compliance`]: the layouts against the sleeper standard, at each speed
+//!   band in the curvature band of each of the cases' sites, and each
+//!   voided case at its own speed and site.
 //!
-//! The verdicts take their own inputs (a standard, layouts, limits and the
-//! reduced tables), never the report's, so that the report can read them
-//! without a circle. Nothing here is stored in the per-case results, so the
-//! build fingerprint (`build.rs`) leaves `src/verdict` out: a change here
-//! re-runs no finished case.
+//! The verdicts take their own inputs ([`Criteria`]: a standard, the
+//! study's radius and limits; the layouts; the reduced tables), never the
+//! report's, so that the report can read them without a circle, and they
+//! hand back plain data. Nothing here is stored in the per-case results, so
+//! the build fingerprint (`build.rs`) leaves `src/verdict` out: a change
+//! here re-runs no finished case.
 
+pub mod compliance;
+mod error;
 pub mod limits;
 
+pub use error::VerdictError;
 pub use limits::{Limit, Limits};
 
-use polars::prelude::PolarsError;
+use crate::standards::{Radius, Standard};
 
-/// A verdict that could not be reached.
-#[derive(Debug, thiserror::Error)]
-pub enum VerdictError {
-    /// polars refused a query on the tables.
-    #[error("{what}: {source}")]
-    Polars {
-        /// What was being decided.
-        what: &'static str,
-        /// polars' error.
-        #[source]
-        source: PolarsError,
-    },
-    /// The standard could not be applied.
-    #[error(transparent)]
-    Standard(#[from] crate::standards::StandardError),
-}
-
-/// The error of a polars query deciding `what`.
-fn polars(what: &'static str) -> impl Fn(PolarsError) -> VerdictError {
-    move |source| VerdictError::Polars { what, source }
+/// What a study's or a site's layouts and maxima are judged by.
+#[derive(Clone, Debug)]
+pub struct Criteria {
+    /// The sleeper standard.
+    pub standard: Standard,
+    /// Where the layouts lie, for the cases that set no radius of their own.
+    pub radius: Radius,
+    /// The engineering limits.
+    pub limits: Limits,
 }

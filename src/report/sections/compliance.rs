@@ -1,155 +1,122 @@
-//! The layouts against the sleeper standard: each layout at each speed
-//! band of the standard, per curvature band of the cases' sites, with the
-//! broken rules in words and the maximum compliant line speed; the table
-//! written as `compliance.csv`.
+//! The layouts against the sleeper standard, as [`crate::verdict::compliance`]
+//! decided them: each layout at each speed band of the standard, per
+//! curvature band of the cases' sites, with the broken rules in words and
+//! the maximum compliant line speed; the table written as `compliance.csv`.
 
-use crate::report::doc::{Block, Cell};
+use crate::report::columns::site_text;
+use crate::report::doc::{Block, Cell, Draft};
 use crate::report::error::ReportError;
-use crate::report::input::ReportInput;
-use crate::standards::check::ranges;
-use crate::standards::{Context, Radius, Site};
+use crate::verdict::compliance::{BandCompliance, Compliance};
 use polars::prelude::*;
 
-/// Layouts × speed bands of the standard, for each curvature band of the
-/// cases' sites.
-pub fn compliance(
-    input: &ReportInput,
-    sites: &[Radius],
-) -> Result<(Vec<Block>, DataFrame), ReportError> {
-    let s = &input.standard;
-    let mut bands: Vec<(usize, Vec<Radius>)> = Vec::new();
-    for &r in sites {
-        let c = s.curvature_band_index(Site::plain(r))?;
-        match bands.iter_mut().find(|b| b.0 == c) {
-            Some(b) => b.1.push(r),
-            None => bands.push((c, vec![r])),
-        }
-    }
-    let mut blocks = Vec::new();
+/// The compliance section (none without layouts); returns the table as
+/// `compliance.csv` has it.
+pub fn section(doc: &mut Draft, c: &Compliance) -> Result<DataFrame, ReportError> {
+    let several = c.bands.len() > 1 || c.sites.len() > 1;
     let mut frames = Vec::new();
-    let several = bands.len() > 1 || sites.len() > 1;
-    for (c, radii) in bands {
-        let (b, df) = compliance_band(input, c, radii[0], several.then_some(&radii[..]))?;
-        blocks.extend(b);
-        frames.push(df);
+    for band in &c.bands {
+        if !band.layouts.is_empty() {
+            doc.extend(band_blocks(c, band, several));
+        }
+        frames.push(band_frame(c, band)?);
     }
     let mut df = frames.remove(0);
     for f in frames {
         df.vstack_mut(&f)?;
     }
-    if input.layouts.is_empty() {
-        blocks.clear();
-    }
-    Ok((blocks, df))
+    Ok(df)
 }
 
-/// Layouts × speed bands of the standard in curvature band `c` (sites
-/// `radii`, named in the heading when the study has several).
-fn compliance_band(
-    input: &ReportInput,
-    c: usize,
-    site: Radius,
-    radii: Option<&[Radius]>,
-) -> Result<(Vec<Block>, DataFrame), ReportError> {
-    let s = &input.standard;
-    let threshold = s.ineffective.void_gap;
+/// The heading, the threshold, the table and the broken rules of one
+/// curvature band (the band's sites named in the heading when the study
+/// has several).
+fn band_blocks(c: &Compliance, band: &BandCompliance, several: bool) -> Vec<Block> {
     let mut header = vec![
         "layout".to_string(),
         "ineffective sleepers".into(),
         "source".into(),
     ];
-    header.extend(s.speed_bands.iter().map(|b| b.label()));
+    header.extend(c.speed_bands.iter().cloned());
     header.push("max compliant line speed".into());
     let mut rows = Vec::new();
     let mut details = Vec::new();
-    let (mut c_layout, mut c_band, mut c_ok, mut c_msg) = (vec![], vec![], vec![], vec![]);
-    for l in &input.layouts {
-        let flags = l.layout.ineffective(threshold);
-        let ineff: Vec<usize> = (0..flags.len()).filter(|&i| flags[i]).collect();
+    for l in &band.layouts {
         let mut row = vec![
             Cell::text(l.name.clone()),
-            Cell::text(if ineff.is_empty() {
-                "none".into()
-            } else {
-                ranges(&ineff)
-            }),
+            Cell::text(l.ineffective_text()),
             Cell::text(l.source.clone()),
         ];
-        for (si, band) in s.speed_bands.iter().enumerate() {
-            let v = s.check_cell(&l.layout, &s.cell(si, c))?;
-            let kinds: Vec<&str> = v.violations.iter().map(|x| x.rule.name()).collect();
+        for (v, label) in l.cells.iter().zip(&c.speed_bands) {
+            let kinds: Vec<&str> = v.broken.iter().map(|x| x.rule.as_str()).collect();
             row.push(if v.compliant {
                 Cell::verdict("complies", true)
             } else {
                 Cell::verdict(format!("breaks {}", kinds.join(", ")), false)
             });
-            for x in &v.violations {
-                details.push(format!("`{}` at {}: {}", l.name, band.label(), x.message));
+            for x in &v.broken {
+                details.push(format!("`{}` at {label}: {}", l.name, x.message));
             }
-            c_layout.push(l.name.clone());
-            c_band.push(band.label());
-            c_ok.push(v.compliant);
-            c_msg.push(
-                v.violations
-                    .iter()
-                    .map(|x| x.message.clone())
-                    .collect::<Vec<_>>()
-                    .join("; "),
-            );
         }
-        let max = s.max_compliant_speed(&l.layout, Site::plain(site))?;
-        row.push(match max {
+        row.push(match l.max_compliant_speed {
             Some(v) => Cell::verdict(format!("{:.0} mph ({:.0} km/h)", v.mph(), v.kmh()), true),
             None => Cell::verdict("none", false),
         });
         rows.push(row);
     }
-    let band = s.curvature_bands[c].label().to_string();
+    let name = &band.curvature_band;
     let mut blocks = vec![
         Block::Heading(
             2,
-            match radii {
-                None => format!("Layouts against the standard: {}", s.title),
-                Some(r) => format!(
-                    "Layouts against the standard: {}, {band} (cases at {})",
-                    s.title,
-                    r.iter()
-                        .map(|r| r.to_string())
+            if several {
+                format!(
+                    "Layouts against the standard: {}, {name} (cases at {})",
+                    c.title,
+                    band.sites
+                        .iter()
+                        .map(|r| site_text(*r))
                         .collect::<Vec<_>>()
                         .join(", ")
-                ),
+                )
+            } else {
+                format!("Layouts against the standard: {}", c.title)
             },
         ),
         Block::Para(format!(
-            "A sleeper is ineffective when its void gap is {} mm or more ({}). Curvature band: {band}.",
-            threshold.mm(),
-            s.ineffective.source.trim(),
+            "A sleeper is ineffective when its void gap is {} mm or more ({}). Curvature band: {name}.",
+            c.void_gap_mm,
+            c.ineffective_source.trim(),
         )),
         Block::Table { header, rows },
     ];
     if !details.is_empty() {
         blocks.push(Block::List(details));
     }
+    blocks
+}
+
+/// One row per layout and speed band of one curvature band.
+fn band_frame(c: &Compliance, band: &BandCompliance) -> Result<DataFrame, ReportError> {
+    let (mut c_layout, mut c_band, mut c_ok, mut c_msg) = (vec![], vec![], vec![], vec![]);
+    for l in &band.layouts {
+        for (v, label) in l.cells.iter().zip(&c.speed_bands) {
+            c_layout.push(l.name.clone());
+            c_band.push(label.clone());
+            c_ok.push(v.compliant);
+            c_msg.push(
+                v.broken
+                    .iter()
+                    .map(|x| x.message.clone())
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            );
+        }
+    }
     let n = c_layout.len();
-    let df = df!(
+    Ok(df!(
         "layout_name" => c_layout,
         "speed_band" => c_band,
         "complies" => c_ok,
         "violations" => c_msg,
-        "curvature_band" => vec![band; n],
-    )?;
-    Ok((blocks, df))
-}
-
-/// Whether a layout complies with the standard at `speed` on `site`, in words.
-pub fn complies_at(input: &ReportInput, layout_name: &str, kmh: f64, site: Radius) -> Cell {
-    let Some(l) = input.layouts.iter().find(|l| l.name == layout_name) else {
-        return Cell::text("–");
-    };
-    let ctx = Context::line_speed(crate::units::Speed::from_kmh(kmh), site);
-    match input.standard.check(&l.layout, &ctx) {
-        Ok(v) if v.compliant => Cell::verdict(format!("complies ({})", v.speed_band), true),
-        Ok(v) => Cell::verdict(format!("breaks ({})", v.speed_band), false),
-        Err(e) => Cell::verdict(format!("{e}"), false),
-    }
+        "curvature_band" => vec![band.curvature_band.clone(); n],
+    )?)
 }

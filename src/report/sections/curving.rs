@@ -3,9 +3,9 @@
 //! Nadal limit, and the seed's curved findings (sections 7.3 and 8.4)
 //! beside this study's.
 
-use crate::quantity::Quantity;
+use crate::quantity::{Quantity, trim_number};
 use crate::reduce::Tables;
-use crate::report::columns::{cap, fmt_opt, range_text, signed_pct, trim};
+use crate::report::columns::{cap, fmt_opt, range_text, signed_pct};
 use crate::report::doc::{Block, Cell, Draft};
 use crate::report::error::ReportError;
 use crate::report::input::ReportInput;
@@ -92,6 +92,7 @@ fn y_over_q_figure(
     // Y/Q against the Nadal limit.
     let yq = rail_points(rm, Quantity::DerailmentQuotient)?;
     let nadal = input
+        .criteria
         .limits
         .limits
         .iter()
@@ -116,7 +117,7 @@ fn y_over_q_figure(
             "Largest Y/Q per rail against cant deficiency, voided and nominal".to_string();
         if let Some(l) = nadal {
             chart.series.push(Series::line(
-                Some(format!("Nadal limit {} (`{}`)", trim(l.max), l.id)),
+                Some(format!("Nadal limit {} (`{}`)", trim_number(l.max), l.id)),
                 vec![(x0, l.max), (x1, l.max)],
                 colour(6),
                 Line::Dashed,
@@ -126,8 +127,8 @@ fn y_over_q_figure(
             let (g, mu) = crate::verdict::limits::NADAL_SHIPPED;
             caption.push_str(&format!(
                 ", with the Nadal limit {} of `{}` (seed section 7.3.1: 1.2; Nadal's (tan γ − μ)/(1 + μ·tan γ) at γ = {g}°, μ = {mu} gives {:.2}).",
-                trim(l.max),
-                input.limits.origin,
+                trim_number(l.max),
+                input.criteria.limits.origin,
                 crate::verdict::limits::nadal_limit(g.to_radians(), mu)
             ));
         } else {
@@ -300,7 +301,7 @@ fn curve_chart(
                 }
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let mut s = Series::points(
-                    (li == 0).then(|| format!("R {} m, {rail} rail", trim(*r))),
+                    (li == 0).then(|| format!("R {} m, {rail} rail", trim_number(*r))),
                     pts,
                     colour(if rail == "high" { 1 } else { 0 }),
                     RADIUS_MARKERS[ri % RADIUS_MARKERS.len()],

@@ -2,7 +2,8 @@
 //! (value, utilisation, verdict), the limits with their sources, and the
 //! check table written as `limit-checks.csv`.
 
-use crate::report::columns::{fmt_opt, trim};
+use crate::quantity::trim_number;
+use crate::report::columns::fmt_opt;
 use crate::report::doc::{Block, Cell, Draft};
 use crate::report::error::ReportError;
 use crate::report::input::ReportInput;
@@ -54,14 +55,14 @@ fn limits_section(
     input: &ReportInput,
     maxima: &DataFrame,
 ) -> Result<(Vec<Block>, DataFrame, usize), ReportError> {
-    let checks = input.limits.check(maxima)?;
+    let checks = input.criteria.limits.check(maxima)?;
     let ids = strs(&checks, "case_id")?;
     let names = strs(&checks, "case_name")?;
     let lid = strs(&checks, "limit_id")?;
     let v = f64s(&checks, "max_value")?;
     let util = f64s(&checks, "utilisation_pct")?;
     let pass = bools(&checks, "pass")?;
-    let limits = &input.limits.limits;
+    let limits = &input.criteria.limits.limits;
     let checked: BTreeSet<String> = lid.iter().flatten().cloned().collect();
     let shown: Vec<_> = limits.iter().filter(|l| checked.contains(&l.id)).collect();
     let mut rows: Vec<Vec<Cell>> = Vec::new();
@@ -104,15 +105,18 @@ fn limits_section(
             "`{}`: {} ≤ {} {}",
             l.id,
             l.quantity.label(),
-            trim(l.max),
+            trim_number(l.max),
             l.quantity.unit()
         )
     }));
     let mut blocks = vec![
-        Block::Heading(2, format!("Engineering limits ({})", input.limits.title)),
+        Block::Heading(
+            2,
+            format!("Engineering limits ({})", input.criteria.limits.title),
+        ),
         Block::Para(format!(
             "Each case's largest value against each limit of `{}` (value, utilisation = value / limit, verdict). {} of {} checks fail.",
-            input.limits.origin,
+            input.criteria.limits.origin,
             failures,
             checks.height()
         )),
@@ -126,7 +130,7 @@ fn limits_section(
                     "`{}`: {} ≤ {} {} ({}). Source: {}{}{}",
                     l.id,
                     l.name,
-                    trim(l.max),
+                    trim_number(l.max),
                     l.quantity.unit(),
                     l.quantity.per(),
                     l.source.trim(),

@@ -18,11 +18,13 @@ pub fn section(doc: &mut Draft, maxima: &DataFrame) -> Result<(), ReportError> {
         "Rail foot bending stress (cf. seed Figs. 11 and 12)".into(),
     ));
     let (c11, c12) = stress_charts(maxima)?;
-    doc.figure("fig-rail-stress-vs-stiffness.svg",
+    doc.figure(
+        "fig-rail-stress-vs-stiffness.svg",
         &c11,
         "Largest rail foot tension from vertical bending against ballast stiffness, nominal and voided; lines join the means at each stiffness.".into(),
     )?;
-    doc.figure("fig-rail-stress-increase.svg",
+    doc.figure(
+        "fig-rail-stress-increase.svg",
         &c12,
         "Increase of the largest rail foot stress over the nominal twin against ballast stiffness, by speed.".into(),
     )?;

@@ -2,11 +2,12 @@
 //! status, voided and nominal, its standard, limits and sites, the program
 //! and the command that regenerates the report) and the cases that failed.
 
+use crate::report::columns::site_text;
 use crate::report::doc::{Block, Draft};
 use crate::report::error::ReportError;
 use crate::report::input::ReportInput;
-use crate::standards::Radius;
 use crate::table::{bools, f64s, strs};
+use crate::verdict::compliance::Compliance;
 use polars::prelude::*;
 use std::collections::BTreeMap;
 
@@ -16,8 +17,9 @@ pub fn section(
     input: &ReportInput,
     cases: &DataFrame,
     statuses: &BTreeMap<String, usize>,
-    sites: &[Radius],
+    compliance: &Compliance,
 ) -> Result<(), ReportError> {
+    let sites = &compliance.sites;
     let n_cases: usize = statuses.values().sum();
     doc.push(Block::Heading(1, input.title.clone()));
     if !input.description.is_empty() {
@@ -34,18 +36,18 @@ pub fn section(
             .map(|(k, v)| format!("{v} {k}"))
             .collect::<Vec<_>>()
             .join(", "),
-        input.standard.name,
-        input.limits.name,
+        compliance.standard,
+        input.criteria.limits.name,
         match sites[..] {
-            [Radius::Tangent] => "tangent track".to_string(),
-            [r] => format!("radius {r}"),
+            [None] => "tangent track".to_string(),
+            [r] => format!("radius {}", site_text(r)),
             _ => format!(
                 "{} (each case checked against the standard at its own radius)",
                 sites
                     .iter()
                     .map(|r| match r {
-                        Radius::Tangent => "tangent track".to_string(),
-                        r => format!("radius {r}"),
+                        None => "tangent track".to_string(),
+                        r => format!("radius {}", site_text(*r)),
                     })
                     .collect::<Vec<_>>()
                     .join(", ")
@@ -103,30 +105,4 @@ fn failed_cases(cases: &DataFrame) -> Result<Option<Vec<String>>, ReportError> {
         })
         .collect();
     Ok((!list.is_empty()).then_some(list))
-}
-
-/// The sites of the cases: each case's own radius, or the study's for the
-/// cases that set none; distinct, in ascending order (tangent first).
-pub fn case_sites(input: &ReportInput, cases: &DataFrame) -> Result<Vec<Radius>, ReportError> {
-    let mut radii: Vec<Radius> = Vec::new();
-    let values = if cases.column("radius_m").is_ok() {
-        f64s(cases, "radius_m")?
-    } else {
-        vec![None; cases.height()]
-    };
-    for r in values {
-        let site = r.map_or(input.radius, Radius::curve_m);
-        if !radii.contains(&site) {
-            radii.push(site);
-        }
-    }
-    if radii.is_empty() {
-        radii.push(input.radius);
-    }
-    let key = |r: &Radius| match r {
-        Radius::Tangent => 0.0,
-        Radius::Curve(l) => l.0,
-    };
-    radii.sort_by(|a, b| key(a).total_cmp(&key(b)));
-    Ok(radii)
 }

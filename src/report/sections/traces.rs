@@ -104,7 +104,8 @@ fn trace_figure(doc: &mut Draft, t: &DataFrame, trace: &str) -> Result<(), Repor
             ));
         }
     }
-    doc.figure(&format!("fig-trace-{}.svg", trace.replace('_', "-")),
+    doc.figure(
+        &format!("fig-trace-{}.svg", trace.replace('_', "-")),
         &chart,
         format!(
             "{} of wheelset {wheelset} (both wheels: solid the {} rail, dashed the {}) against the wheel's position, every case together; the flexible section starts at 0 m (sleeper 0), on rigid track before and after it; the grey lines bound the monitored zone (the flexible section less its end zones), over which the statistics below are taken.",

@@ -28,7 +28,8 @@ pub fn section(
         "Increase against speed (cf. seed Fig. 10)".into(),
     ));
     let chart = increase_chart(input, &tables.maxima, &tables.trends)?;
-    doc.figure("fig-increase-vs-speed.svg",
+    doc.figure(
+        "fig-increase-vs-speed.svg",
         &chart,
         "Increase of the largest wheel-rail (triangles), pad (diamonds) and ballast (squares) force over the nominal twin, every voided case (filled: the first layout, hollow: the others), with the trend laws of the seed fitted over all layouts.".into(),
     )?;

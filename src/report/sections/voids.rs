@@ -5,14 +5,15 @@
 
 use crate::quantity::Quantity;
 use crate::reduce::Tables;
-use crate::report::columns::{cap, f64s_or_null, fmt_opt, signed_pct, speed_text, unique_f64};
+use crate::report::columns::{
+    cap, f64s_or_null, fmt_opt, signed_pct, site_text, speed_text, unique_f64,
+};
 use crate::report::doc::{Block, Cell, Draft};
 use crate::report::error::ReportError;
-use crate::report::input::{ReportInput, ReportLayout};
+use crate::report::input::ReportInput;
 use crate::report::plot::{Chart, GREY, Line, Marker, Series, colour, max_y};
-use crate::report::sections::compliance::complies_at;
-use crate::standards::Radius;
 use crate::table::{bools, f64s, strs};
+use crate::verdict::compliance::{CaseCompliance, StudyLayout, of_case};
 use polars::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -41,7 +42,8 @@ pub fn section(doc: &mut Draft, input: &ReportInput, tables: &Tables) -> Result<
                 m.key().replace('_', "-"),
                 layout.name
             );
-            doc.figure(&file,
+            doc.figure(
+                &file,
                 &chart,
                 format!(
                     "{} at sleepers i−3..i+3 around the middle void of layout `{}`, % of nominal (one line per case).",
@@ -119,19 +121,27 @@ fn case_maxima(maxima: &DataFrame) -> Result<CaseMaxima, ReportError> {
     Ok(out)
 }
 
-fn nearest_void_offset(layout: Option<&ReportLayout>, sleeper: Option<f64>) -> String {
+/// A voided case against the standard at its speed, in words.
+fn case_cell(c: CaseCompliance) -> Cell {
+    match c {
+        CaseCompliance::UnknownLayout => Cell::text("–"),
+        CaseCompliance::Checked {
+            speed_band,
+            compliant: true,
+        } => Cell::verdict(format!("complies ({speed_band})"), true),
+        CaseCompliance::Checked { speed_band, .. } => {
+            Cell::verdict(format!("breaks ({speed_band})"), false)
+        }
+        CaseCompliance::Unchecked(e) => Cell::verdict(e, false),
+    }
+}
+
+fn nearest_void_offset(layout: Option<&StudyLayout>, sleeper: Option<f64>) -> String {
     let (Some(l), Some(s)) = (layout, sleeper) else {
         return String::new();
     };
     let s = s as i64;
-    let voids: Vec<i64> = l
-        .layout
-        .sleepers()
-        .iter()
-        .enumerate()
-        .filter(|(_, x)| x.gap.0 > 0.0)
-        .map(|(i, _)| i as i64)
-        .collect();
+    let voids: Vec<i64> = l.voids().into_iter().map(|i| i as i64).collect();
     match voids.iter().min_by_key(|v| (s - **v).abs()) {
         Some(v) if s == *v => "i".into(),
         Some(v) => format!("i{:+}", s - v),
@@ -161,20 +171,25 @@ fn results_table(input: &ReportInput, maxima: &DataFrame) -> Result<Vec<Block>, 
             continue;
         }
         let (radius, cd) = cm.curves[cid];
-        let site = radius.map_or(input.radius, Radius::curve_m);
         let mut row = vec![
             Cell::text(layout.clone()),
             Cell::text(speed_text(*kmh, *mph)),
         ];
         if curved {
             row.push(Cell::text(match radius {
-                Some(r) => format!("{}, D {} mm", Radius::curve_m(r), fmt_opt(cd, 0)),
+                Some(r) => format!("{}, D {} mm", site_text(Some(r)), fmt_opt(cd, 0)),
                 None => "tangent".into(),
             }));
         }
         row.extend([
             Cell::text(format!("{k:.0}")),
-            complies_at(input, layout, *kmh, site),
+            case_cell(of_case(
+                &input.criteria,
+                &input.layouts,
+                layout,
+                *kmh,
+                radius,
+            )),
         ]);
         for m in Quantity::SIMULATED {
             row.push(Cell::text(

@@ -30,6 +30,10 @@
 //!    exceeded on the voided track, with the reasons each faster candidate
 //!    fails. None when no candidate passes (repair before traffic).
 //!
+//! The verdicts (the candidates, compliance and the limits at each, the
+//! recommendation) are [`crate::verdict::speed`]'s, on the same checks the
+//! report draws; this module plans, runs and reduces the site's cases.
+//!
 //! The measured stretch is placed in the middle of the flexible section
 //! (its sleeper 0 at sleeper `(n − len)/2`), so that its voids lie in the
 //! monitored zone; the measured gaps are simulated as they are (a sleeper
@@ -48,14 +52,14 @@ use super::study::{LayoutSpec, Study, StudyFile, hex, top_level_key};
 use super::sweep::{Event, Shard, SweepSummary, simulate};
 use crate::config::{ConfigError, parse_yaml};
 use crate::embedded::{self, Kind};
-use crate::reduce::{Measure, reduce};
+use crate::quantity::{Quantity, trim_number};
+use crate::reduce::reduce;
 use crate::solver::case::MAX_CANT;
 use crate::standards::layout::is_pattern;
-use crate::standards::{Context, Layout, Radius, Site as StdSite, Standard};
-use crate::table::{f64s, strs};
+use crate::standards::{Layout, Radius, Standard};
 use crate::units::{Length, Speed, Stiffness};
-use crate::verdict::Limits;
-use polars::prelude::*;
+use crate::verdict::speed::{self, Candidate};
+use crate::verdict::{Criteria, Limits};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::fmt;
@@ -306,7 +310,7 @@ impl Site {
             serde_yaml::Value::Sequence(
                 speeds
                     .iter()
-                    .map(|s| format!("{} mph", crate::standards::trim_number(s.mph())).into())
+                    .map(|s| format!("{} mph", trim_number(s.mph())).into())
                     .collect(),
             ),
         );
@@ -332,64 +336,7 @@ impl Site {
     }
 }
 
-/// One quantity at one speed.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SiteMaximum {
-    /// The quantity.
-    pub quantity: Measure,
-    /// Unit of the values.
-    pub unit: &'static str,
-    /// On the voided site.
-    pub value: Option<f64>,
-    /// On the same track without voids.
-    pub nominal: Option<f64>,
-    /// 100·(value/nominal − 1).
-    pub increase_pct: Option<f64>,
-    /// Where (sleeper), for track quantities.
-    pub sleeper: Option<u32>,
-}
-
-/// One limit at one speed.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SiteLimit {
-    /// The limit's id.
-    pub id: String,
-    /// What it is.
-    pub name: String,
-    /// The site's value.
-    pub value: f64,
-    /// The limit.
-    pub limit: f64,
-    /// Unit.
-    pub unit: &'static str,
-    /// value <= limit.
-    pub pass: bool,
-}
-
-/// The site at one candidate speed.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct SpeedCheck {
-    /// mph.
-    pub speed_mph: f64,
-    /// km/h.
-    pub speed_kmh: f64,
-    /// The cant deficiency at this speed, mm (0 on tangent track).
-    pub cant_deficiency_mm: f64,
-    /// The standard's band for this speed.
-    pub speed_band: String,
-    /// The layout complies with that band.
-    pub complies: bool,
-    /// The broken rules, in words.
-    pub violations: Vec<String>,
-    /// The simulated maxima (empty when the cases failed).
-    pub maxima: Vec<SiteMaximum>,
-    /// The limit checks of the voided site.
-    pub limits: Vec<SiteLimit>,
-    /// Case errors at this speed.
-    pub errors: Vec<String>,
-    /// Complies, every limit passes, the cases ran.
-    pub ok: bool,
-}
+pub use crate::verdict::speed::{SiteLimit, SiteMaximum, SpeedCheck};
 
 /// The assessment of a site.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -442,10 +389,6 @@ pub struct Assessment {
     pub simulation_wall_time_s: f64,
 }
 
-fn polars(e: PolarsError) -> PipelineError {
-    PipelineError::Results(format!("assessing the site: {e}"))
-}
-
 /// Assesses `site`, running its cases into results folder `out`.
 pub fn assess(
     site: &Site,
@@ -464,190 +407,49 @@ pub fn assess(
         .parse()
         .map_err(|e| ConfigError::new(&site.origin, "radius", e))?;
     let layout = site.layout(&standard)?;
-    let stdsite = StdSite::plain(radius);
-    // Line speed first (an error when outside the standard), then the upper
-    // limits of the lower bands, fastest first.
-    standard.check(&layout, &Context::line_speed(f.line_speed, radius))?;
-    let mut speeds = vec![f.line_speed];
-    let mut lower: Vec<Speed> = standard
-        .speed_bands
-        .iter()
-        .map(|b| b.up_to)
-        .filter(|v| v.0 < f.line_speed.0 * (1.0 - 1e-9))
-        .collect();
-    lower.sort_by(|a, b| b.0.total_cmp(&a.0));
-    speeds.extend(lower);
+    let speeds = speed::candidates(&standard, &layout, f.line_speed, radius)?;
     let study = site.study(&speeds, &layout, standard.ineffective.void_gap)?;
     let plan = study.plan()?;
     let summary: SweepSummary = simulate(&plan, out, Shard::ALL, on_event)?;
     let set = read_results(&[out.to_path_buf()])?;
     let tables = reduce(&set.cases, &set.results)?;
-    let checks = limits.check(&tables.maxima)?;
 
     let n_section = plan.cases.first().map_or(0, |c| c.layout.len());
     let placed_at = n_section.saturating_sub(layout.len()) / 2;
-
-    let threshold = standard.ineffective.void_gap;
-    let flags = layout.ineffective(threshold);
-    let mut checks_out = Vec::new();
-    let voided_ids: Vec<(f64, String)> = plan
-        .cases
+    let flags = layout.ineffective(standard.ineffective.void_gap);
+    // The voided case at each speed and its twin.
+    let candidates: Vec<Candidate> = speeds
         .iter()
-        .filter(|c| c.voided)
-        .map(|c| (c.speed_kmh, c.id.clone()))
-        .collect();
-    let case_ids = strs(&tables.cases, "case_id").map_err(polars)?;
-    let case_errors = strs(&tables.cases, "error").map_err(polars)?;
-    let case_status = strs(&tables.cases, "status").map_err(polars)?;
-    for v in &speeds {
-        let band = standard.select(crate::standards::Selector::LineSpeed(*v), stdsite)?;
-        let verdict = standard.check_cell(&layout, &band)?;
-        let id = voided_ids
-            .iter()
-            .find(|(k, _)| (k - v.kmh()).abs() < 1e-4)
-            .map(|(_, id)| id.clone())
-            .unwrap_or_default();
-        let planned = plan.cases.iter().find(|c| c.id == id);
-        let twin = planned.and_then(|c| c.nominal_id.clone());
-        let cant_deficiency_mm = planned.map_or(0.0, |c| c.cant_deficiency_mm);
-        let errors: Vec<String> = case_ids
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.as_deref() == Some(id.as_str()) || c.as_deref() == twin.as_deref())
-            .filter(|(i, _)| case_status[*i].as_deref() != Some("ok"))
-            .map(|(i, c)| {
-                format!(
-                    "case {}: {}",
-                    c.clone().unwrap_or_default(),
-                    case_errors[i].clone().unwrap_or_else(|| "no result".into())
-                )
-            })
-            .collect();
-        let mine = tables
-            .maxima
-            .clone()
-            .lazy()
-            .filter(col("case_id").eq(lit(id.as_str())))
-            .collect()
-            .map_err(polars)?;
-        let q = strs(&mine, "quantity").map_err(polars)?;
-        let val = f64s(&mine, "max_value").map_err(polars)?;
-        let nom = f64s(&mine, "nominal_max_value").map_err(polars)?;
-        let inc = f64s(&mine, "increase_pct").map_err(polars)?;
-        let sl = f64s(&mine, "sleeper").map_err(polars)?;
-        let maxima: Vec<SiteMaximum> = Measure::ALL
-            .iter()
-            .filter_map(|m| {
-                let i = q.iter().position(|x| x.as_deref() == Some(m.key()))?;
-                Some(SiteMaximum {
-                    quantity: *m,
-                    unit: m.unit(),
-                    value: val[i],
-                    nominal: nom[i],
-                    increase_pct: inc[i],
-                    sleeper: sl[i].map(|s| s as u32),
-                })
-            })
-            .collect();
-        let lc = checks
-            .clone()
-            .lazy()
-            .filter(col("case_id").eq(lit(id.as_str())))
-            .collect()
-            .map_err(polars)?;
-        let lid = strs(&lc, "limit_id").map_err(polars)?;
-        let lval = f64s(&lc, "max_value").map_err(polars)?;
-        let lim = f64s(&lc, "limit_value").map_err(polars)?;
-        let lq = strs(&lc, "quantity").map_err(polars)?;
-        let site_limits: Vec<SiteLimit> = (0..lc.height())
-            .map(|i| {
-                let id = lid[i].clone().unwrap_or_default();
-                let name = limits
-                    .limits
-                    .iter()
-                    .find(|l| l.id == id)
-                    .map(|l| l.name.clone())
-                    .unwrap_or_default();
-                let unit = lq[i]
-                    .as_deref()
-                    .and_then(Measure::from_key)
-                    .map_or("", Measure::unit);
-                let (value, limit) = (lval[i].unwrap_or(f64::NAN), lim[i].unwrap_or(f64::NAN));
-                SiteLimit {
-                    id,
-                    name,
-                    value,
-                    limit,
-                    unit,
-                    pass: value <= limit,
-                }
-            })
-            .collect();
-        let ok = verdict.compliant
-            && errors.is_empty()
-            && !maxima.is_empty()
-            && site_limits.iter().all(|l| l.pass);
-        checks_out.push(SpeedCheck {
-            speed_mph: v.mph(),
-            speed_kmh: v.kmh(),
-            cant_deficiency_mm,
-            speed_band: verdict.speed_band.clone(),
-            complies: verdict.compliant,
-            violations: verdict
-                .violations
+        .map(|v| {
+            let id = plan
+                .cases
                 .iter()
-                .map(|x| format!("{}: {}", x.rule, x.message))
-                .collect(),
-            maxima,
-            limits: site_limits,
-            errors,
-            ok,
-        });
-    }
-    let fine = checks_out.first().is_some_and(|c| c.ok);
-    let best = checks_out.iter().find(|c| c.ok);
-    let mut reasons = Vec::new();
-    for c in &checks_out {
-        if c.ok {
-            break;
-        }
-        let mut why = Vec::new();
-        if !c.complies {
-            why.push(format!(
-                "breaks the {} rules ({})",
-                c.speed_band,
-                c.violations.join("; ")
-            ));
-        }
-        for l in c.limits.iter().filter(|l| !l.pass) {
-            why.push(format!(
-                "{} {:.1} {} exceeds {} {} ({})",
-                l.id,
-                l.value,
-                l.unit,
-                crate::standards::trim_number(l.limit),
-                l.unit,
-                l.name
-            ));
-        }
-        why.extend(c.errors.iter().cloned());
-        reasons.push(format!("at {:.0} mph: {}", c.speed_mph, why.join("; ")));
-    }
-    let recommendation = match (fine, best) {
-        (true, _) => format!(
-            "no restriction: at the line speed {:.0} mph the layout complies with the {} rules and no engineering limit is exceeded",
-            f.line_speed.mph(),
-            checks_out[0].speed_band
-        ),
-        (false, Some(b)) => format!(
-            "restrict to {:.0} mph ({:.0} km/h): the fastest checked speed at which the layout complies with the standard ({}) and no engineering limit is exceeded",
-            b.speed_mph, b.speed_kmh, b.speed_band
-        ),
-        (false, None) => format!(
-            "no checked speed is safe (down to {:.0} mph): repair the voided sleepers (pack or renew) before traffic runs",
-            checks_out.last().map_or(0.0, |c| c.speed_mph)
-        ),
+                .filter(|c| c.voided)
+                .find(|c| (c.speed_kmh - v.kmh()).abs() < 1e-4)
+                .map(|c| c.id.clone())
+                .unwrap_or_default();
+            let planned = plan.cases.iter().find(|c| c.id == id);
+            Candidate {
+                speed: *v,
+                nominal_id: planned.and_then(|c| c.nominal_id.clone()),
+                cant_deficiency_mm: planned.map_or(0.0, |c| c.cant_deficiency_mm),
+                case_id: id,
+            }
+        })
+        .collect();
+    let criteria = Criteria {
+        standard,
+        radius,
+        limits,
     };
+    let checks = speed::check_speeds(
+        &criteria,
+        &layout,
+        &candidates,
+        &tables.cases,
+        &tables.maxima,
+    )?;
+    let r = speed::recommend(f.line_speed, &checks);
     Ok(Assessment {
         site: f.site.clone(),
         title: f.title.clone(),
@@ -656,20 +458,20 @@ pub fn assess(
         line_speed_kmh: f.line_speed.kmh(),
         radius: f.radius.clone(),
         cant_mm: f.cant.map_or(0.0, |c| c.mm()),
-        standard: standard.name.clone(),
-        limits: limits.origin.clone(),
+        standard: criteria.standard.name.clone(),
+        limits: criteria.limits.origin.clone(),
         vehicle: f.vehicle.clone(),
         ballast_stiffness_kn_per_mm: f.ballast_stiffness.0 * 1e-6,
         sleepers: layout.len(),
         ineffective: (0..flags.len()).filter(|&i| flags[i]).collect(),
         gaps_mm: layout.sleepers().iter().map(|s| s.gap.mm()).collect(),
         placed_at,
-        fine_at_line_speed: fine,
-        recommended_speed_mph: best.map(|b| b.speed_mph),
-        recommended_speed_kmh: best.map(|b| b.speed_kmh),
-        recommendation,
-        reasons,
-        speeds: checks_out,
+        fine_at_line_speed: r.fine_at_line_speed,
+        recommended_speed_mph: r.speed_mph,
+        recommended_speed_kmh: r.speed_kmh,
+        recommendation: r.text,
+        reasons: r.reasons,
+        speeds: checks,
         cases_run: summary.ran,
         simulation_wall_time_s: summary.wall_time_s,
     })
@@ -722,13 +524,13 @@ impl fmt::Display for Assessment {
                 format!(
                     "{} curve with {} mm cant (full 3D runs)",
                     self.radius,
-                    crate::standards::trim_number(self.cant_mm)
+                    trim_number(self.cant_mm)
                 )
             } else {
                 self.radius.clone()
             },
             self.vehicle,
-            crate::standards::trim_number(self.ballast_stiffness_kn_per_mm),
+            trim_number(self.ballast_stiffness_kn_per_mm),
             self.limits
         )?;
         writeln!(
@@ -739,14 +541,14 @@ impl fmt::Display for Assessment {
         writeln!(f)?;
         // The columns: the vertical quantities, and on a curve those
         // lateral ones the engineer reads first.
-        let shown: Vec<Measure> = Measure::SIMULATED
+        let shown: Vec<Quantity> = Quantity::SIMULATED
             .into_iter()
             .chain(
                 [
-                    Measure::DerailmentQuotient,
-                    Measure::LateralForce,
-                    Measure::LateralBallastForce,
-                    Measure::RailLateralStress,
+                    Quantity::DerailmentQuotient,
+                    Quantity::LateralForce,
+                    Quantity::LateralBallastForce,
+                    Quantity::RailLateralStress,
                 ]
                 .into_iter()
                 .filter(|m| {
@@ -787,7 +589,7 @@ impl fmt::Display for Assessment {
                     .iter()
                     .find(|x| x.quantity == *m)
                     .map(|x| {
-                        let digits = if *m == Measure::DerailmentQuotient {
+                        let digits = if *m == Quantity::DerailmentQuotient {
                             3
                         } else {
                             1

@@ -6,7 +6,9 @@
 //!   simulated maxima against them (`max_value <= limit`);
 //! - [`compliance`]: the layouts against the sleeper standard, at each speed
 //!   band in the curvature band of each of the cases' sites, and each
-//!   voided case at its own speed and site.
+//!   voided case at its own speed and site;
+//! - [`speed`]: the recommended speed of an inspected site (`voidtrack
+//!   assess`) from the same two verdicts at each candidate speed.
 //!
 //! The verdicts take their own inputs ([`Criteria`]: a standard, the
 //! study's radius and limits; the layouts; the reduced tables), never the
@@ -18,6 +20,7 @@
 pub mod compliance;
 mod error;
 pub mod limits;
+pub mod speed;
 
 pub use error::VerdictError;
 pub use limits::{Limit, Limits};

@@ -1,52 +1,30 @@
 //! Stage 3: per-case results to tidy tables, with polars' lazy API.
 //!
-//! Inputs: the case list and the per-case result rows of
-//! [`crate::pipeline::results`] (any number of shards). Outputs
-//! ([`Tables`], written as Parquet and CSV):
+//! Inputs: the case list and the per-case result rows of the simulation
+//! stage (any number of shards). Outputs ([`Tables`], written as Parquet and
+//! CSV), one lazy query each, in one file each:
 //!
-//! - `cases`: the case list with each case's `status` (`ok`, `error`,
-//!   `missing`), `error` and `wall_time_s`.
-//! - `maxima`: one row per finished case and quantity: the maximum over the
-//!   monitored zone (`max_value`, in `unit`), where and when it occurs
-//!   (`sleeper` or `wheel`/`wheelset`, `rail`, `time_s`, `position_m`), the
-//!   nominal twin's maximum (`nominal_max_value`) and
-//!   `increase_pct = 100·(max_value / nominal_max_value − 1)` (seed
-//!   section 7.2: the maximum on voided track over the maximum on nominal
-//!   track, each over the monitored zone; the maximum on voided track may
-//!   lie at another sleeper than on nominal track, usually i + 1).
-//! - `distribution`: the force distribution around each void (seed Fig. 9):
-//!   for every voided sleeper i of a voided case and `offset` −3..=3, the
-//!   per-sleeper maximum over time of pad force, ballast force and rail foot
-//!   stress at sleeper i + offset and each rail, with the nominal twin's
-//!   value at the same sleeper and rail and the increase.
-//! - `trends`: per layout (and `all` layouts together, as seed Fig. 10
-//!   pools them) and quantity, the least-squares trend of `increase_pct`
-//!   against `speed_kmh` for two laws, with r²:
-//!   `linear`: increase_pct = a_pct + b_per_kmh·speed_kmh;
-//!   `exponential`: increase_pct = a_pct·exp(b_per_kmh·speed_kmh), fitted as
-//!   a straight line to ln(increase_pct) (cases with increase_pct > 0), r²
-//!   of that straight line (as spreadsheet trend lines report it).
-//!   `seed_law` marks the law the seed describes (section 7.2.1-7.2.2: the
-//!   wheel-rail force increase rises "exponentially" with speed, r² 0.927;
-//!   pad and ballast force increases "linearly", r² 0.97 and 0.964). A fit
-//!   needs 3 or more cases over 2 or more speeds; otherwise its coefficients
-//!   are null.
-//! - `rail_maxima`: one row per finished case, quantity and rail (`high`/`low`
-//!   on a curve, `left`/`right` on tangent track): the largest value on that
-//!   rail over the monitored zone, the nominal twin's on the same rail and
-//!   `increase_pct` (seed section 7.3, Figs. 13-16: high and low rail). The
-//!   quantities of sleeper ends and rail seats are the largest of the
-//!   per-sleeper maxima (every time step); those of wheels (Q, Y, Y/Q) are
-//!   the largest history sample of the wheels on that rail while in the zone
-//!   (every `outputs.interval`; exact when it equals `dt`).
-//! - `traces`: the time histories a study asks for (`traces:` of a study,
-//!   e.g. the lateral force of wheelset 0), one row per sample and rail, with
-//!   the case columns; `trace_stats`: per case, trace and rail, max, min,
-//!   mean, RMS and standard deviation over the monitored zone, and the
-//!   differences of max and RMS against the study's first case (seed Fig. 5:
-//!   the flexible track against the moving track).
+//! - `cases` (`cases.rs`): the case list with each case's `status` (`ok`,
+//!   `error`, `missing`), `error` and `wall_time_s`.
+//! - `maxima` (`maxima.rs`): one row per finished case and quantity: the
+//!   maximum over the monitored zone, where and when it occurs, the nominal
+//!   twin's maximum and `increase_pct = 100·(max_value / nominal_max_value −
+//!   1)` (seed section 7.2).
+//! - `distribution` (`distribution.rs`): the force distribution around each
+//!   void (seed Fig. 9), sleepers i − 3..=i + 3 of every voided sleeper i.
+//! - `trends` (`trends.rs`): per layout (and `all` layouts) and quantity, the
+//!   least-squares trend of `increase_pct` against `speed_kmh`, linear and
+//!   exponential, with r² and the law the seed describes (section
+//!   7.2.1-7.2.2).
+//! - `rail_maxima` (`rail_maxima.rs`): one row per finished case, quantity
+//!   and rail (`high`/`low` on a curve, `left`/`right` on tangent track),
+//!   against the nominal twin on the same rail (seed section 7.3, Figs.
+//!   13-16).
+//! - `traces` and `trace_stats` (`traces.rs`): the time histories a study
+//!   asks for (`traces:`) with the case columns, and their statistics over
+//!   the monitored zone against the study's first case (seed Fig. 5).
 //!
-//! Full (3D) cases add the lateral quantities ([`Measure::LATERAL`]) to
+//! Full (3D) cases add the lateral quantities ([`Quantity::LATERAL`](crate::quantity::Quantity::LATERAL)) to
 //! `maxima`, `rail_maxima` and `distribution`; every table carries the
 //! case's `radius_m` (null on tangent track), `cant_mm` and
 //! `cant_deficiency_mm` (the solver's D = G·v²/(g·R) − E, 0 on tangent track).
@@ -60,21 +38,33 @@
 /// stays for one release, for the redesign's parallel branches.
 pub use crate::verdict::limits;
 
+mod cases;
+mod distribution;
+mod maxima;
+mod rail_maxima;
+mod traces;
+mod trends;
+
+pub use crate::quantity::Quantity as Measure;
+pub use crate::schema::{NOMINAL_LAYOUT, TRACE_COLUMNS};
+pub use crate::seed::Law;
+pub use traces::empty_traces;
+
 use crate::table::{TableError, read_parquet, write_csv, write_parquet};
 use polars::prelude::*;
-
 use std::path::Path;
 
 /// A reduction that could not be done.
 #[derive(Debug, thiserror::Error)]
 pub enum ReduceError {
     /// polars refused the query.
-    #[error("reducing {what}: {message}")]
+    #[error("reducing {what}: {source}")]
     Polars {
         /// Which table.
         what: &'static str,
-        /// polars' message.
-        message: String,
+        /// polars' error.
+        #[source]
+        source: PolarsError,
     },
     /// A table file.
     #[error(transparent)]
@@ -82,15 +72,8 @@ pub enum ReduceError {
 }
 
 fn perr(what: &'static str) -> impl Fn(PolarsError) -> ReduceError {
-    move |e| ReduceError::Polars {
-        what,
-        message: e.to_string(),
-    }
+    move |source| ReduceError::Polars { what, source }
 }
-
-pub use crate::quantity::Quantity as Measure;
-pub use crate::schema::NOMINAL_LAYOUT;
-pub use crate::seed::Law;
 
 /// The tables of a reduction.
 #[derive(Clone, Debug)]
@@ -122,59 +105,11 @@ pub const TABLES: [&str; 7] = [
     "trace_stats",
 ];
 
-/// The case-describing columns carried into the reduced tables.
-const CASE_COLUMNS: [&str; 16] = [
-    "case_index",
-    "case_id",
-    "case_name",
-    "layout_name",
-    "voided",
-    "nominal_case_id",
-    "vehicle",
-    "track",
-    "speed_kmh",
-    "speed_mph",
-    "ballast_stiffness_kn_per_mm",
-    "gap_mm",
-    "radius_m",
-    "cant_mm",
-    "cant_deficiency_mm",
-    "program",
-];
-
-/// The columns of the raw traces read from the per-case histories
-/// ([`crate::pipeline::results`]): `case_id, trace, wheelset, rail, time_s,
-/// position_m, value, in_zone`.
-pub const TRACE_COLUMNS: [&str; 8] = [
-    "case_id",
-    "trace",
-    "wheelset",
-    "rail",
-    "time_s",
-    "position_m",
-    "value",
-    "in_zone",
-];
-
-/// An empty raw trace table (the schema of [`TRACE_COLUMNS`]).
-pub fn empty_traces() -> DataFrame {
-    df!(
-        "case_id" => Vec::<String>::new(),
-        "trace" => Vec::<String>::new(),
-        "wheelset" => Vec::<u32>::new(),
-        "rail" => Vec::<String>::new(),
-        "time_s" => Vec::<f64>::new(),
-        "position_m" => Vec::<f64>::new(),
-        "value" => Vec::<f64>::new(),
-        "in_zone" => Vec::<bool>::new(),
-    )
-    .expect("the trace schema builds")
-}
-
 fn cols(names: &[&str]) -> Vec<Expr> {
     names.iter().map(|n| col(*n)).collect()
 }
 
+/// `increase_pct = 100·(value / nominal − 1)`.
 fn increase(value: &str, nominal: &str) -> Expr {
     ((col(value) / col(nominal) - lit(1.0)) * lit(100.0)).alias("increase_pct")
 }
@@ -190,8 +125,8 @@ fn apply_f64(e: Expr, f: fn(f64) -> f64) -> Expr {
     )
 }
 
-/// Reduces the results (rows of [`crate::pipeline::results`]) of the cases
-/// of `case_list`, without traces.
+/// Reduces the results (the per-case result rows of the simulation stage)
+/// of the cases of `case_list`, without traces.
 pub fn reduce(case_list: &DataFrame, results: &DataFrame) -> Result<Tables, ReduceError> {
     reduce_with_traces(case_list, results, &empty_traces())
 }
@@ -205,184 +140,14 @@ pub fn reduce_with_traces(
 ) -> Result<Tables, ReduceError> {
     let list = case_list.clone().lazy();
     let res = results.clone().lazy();
-    let index = list.clone().select([col("case_id"), col("case_index")]);
-
-    // The case list with each case's outcome.
-    let outcome = res.clone().group_by([col("case_id")]).agg([
-        col("status").first(),
-        col("error").first(),
-        col("wall_time_s").first(),
-    ]);
-    let cases = list
-        .clone()
-        .join(
-            outcome,
-            [col("case_id")],
-            [col("case_id")],
-            JoinArgs::new(JoinType::Left),
-        )
-        .with_column(col("status").fill_null(lit("missing")))
-        .sort(["case_index"], SortMultipleOptions::default())
-        .collect()
-        .map_err(perr("cases"))?;
-
-    let ok = res.filter(col("status").eq(lit("ok"))).join(
-        index,
-        [col("case_id")],
-        [col("case_id")],
-        JoinArgs::new(JoinType::Inner),
-    );
-
-    // Maxima over the zone, against the nominal twin.
-    let zone = ok.clone().filter(col("scope").eq(lit("zone")));
-    let nominal = zone.clone().select([
-        col("case_id").alias("nominal_case_id"),
-        col("quantity"),
-        col("max_value").alias("nominal_max_value"),
-    ]);
-    let mut maxima_cols = cols(&CASE_COLUMNS);
-    maxima_cols.extend(cols(&[
-        "quantity",
-        "unit",
-        "max_value",
-        "sleeper",
-        "wheel",
-        "wheelset",
-        "rail",
-        "time_s",
-        "position_m",
-        "nominal_max_value",
-        "increase_pct",
-    ]));
-    let maxima = zone
-        .join(
-            nominal,
-            [col("nominal_case_id"), col("quantity")],
-            [col("nominal_case_id"), col("quantity")],
-            JoinArgs::new(JoinType::Left),
-        )
-        .with_column(increase("max_value", "nominal_max_value"))
-        .select(maxima_cols)
-        .sort(["case_index", "quantity"], SortMultipleOptions::default())
-        .collect()
-        .map_err(perr("maxima"))?;
-
-    // Around each void: sleepers i-3..=i+3 (seed Fig. 9).
-    let sleepers = ok
-        .clone()
-        .filter(col("scope").eq(lit("sleeper")))
-        .with_column(col("sleeper").cast(DataType::Int64));
-    let voids = sleepers
-        .clone()
-        .filter(col("voided").and(col("sleeper_gap_mm").gt(lit(0.0))))
-        .group_by([col("case_id"), col("sleeper").alias("void_sleeper")])
-        .agg([col("sleeper_gap_mm").max().alias("void_gap_mm")]);
-    let offsets = df!(
-        "offset" => (-3i64..=3).collect::<Vec<_>>(),
-        "cross" => vec![1i32; 7],
-    )
-    .map_err(perr("distribution"))?;
-    let nominal_sleepers = sleepers.clone().select([
-        col("case_id").alias("nominal_case_id"),
-        col("sleeper"),
-        col("rail"),
-        col("quantity"),
-        col("max_value").alias("nominal_max_value"),
-    ]);
-    let mut dist_cols = cols(&CASE_COLUMNS);
-    dist_cols.extend(cols(&[
-        "void_sleeper",
-        "void_gap_mm",
-        "offset",
-        "sleeper",
-        "rail",
-        "quantity",
-        "unit",
-        "max_value",
-        "nominal_max_value",
-        "increase_pct",
-    ]));
-    let distribution = voids
-        .with_column(lit(1i32).alias("cross"))
-        .join(
-            offsets.lazy(),
-            [col("cross")],
-            [col("cross")],
-            JoinArgs::new(JoinType::Inner),
-        )
-        .with_column((col("void_sleeper") + col("offset")).alias("sleeper"))
-        .join(
-            sleepers,
-            [col("case_id"), col("sleeper")],
-            [col("case_id"), col("sleeper")],
-            JoinArgs::new(JoinType::Inner),
-        )
-        .join(
-            nominal_sleepers,
-            [
-                col("nominal_case_id"),
-                col("sleeper"),
-                col("rail"),
-                col("quantity"),
-            ],
-            [
-                col("nominal_case_id"),
-                col("sleeper"),
-                col("rail"),
-                col("quantity"),
-            ],
-            JoinArgs::new(JoinType::Left),
-        )
-        .with_column(increase("max_value", "nominal_max_value"))
-        .select(dist_cols)
-        .sort(
-            ["case_index", "void_sleeper", "quantity", "offset", "rail"],
-            SortMultipleOptions::default(),
-        )
-        .collect()
-        .map_err(perr("distribution"))?;
-
-    // Per rail: the largest value on each rail over the monitored zone,
-    // against the twin's on the same rail (high/low on curves).
-    let rail_rows = ok.clone().filter(col("scope").eq(lit("rail")));
-    let nominal_rails = rail_rows.clone().select([
-        col("case_id").alias("nominal_case_id"),
-        col("quantity"),
-        col("rail"),
-        col("max_value").alias("nominal_max_value"),
-    ]);
-    let mut rail_cols = cols(&CASE_COLUMNS);
-    rail_cols.extend(cols(&[
-        "quantity",
-        "rail",
-        "unit",
-        "max_value",
-        "sleeper",
-        "wheel",
-        "wheelset",
-        "time_s",
-        "position_m",
-        "nominal_max_value",
-        "increase_pct",
-    ]));
-    let rail_maxima = rail_rows
-        .join(
-            nominal_rails,
-            [col("nominal_case_id"), col("quantity"), col("rail")],
-            [col("nominal_case_id"), col("quantity"), col("rail")],
-            JoinArgs::new(JoinType::Left),
-        )
-        .with_column(increase("max_value", "nominal_max_value"))
-        .select(rail_cols)
-        .sort(
-            ["case_index", "quantity", "rail"],
-            SortMultipleOptions::default(),
-        )
-        .collect()
-        .map_err(perr("rail maxima"))?;
-
-    let trends = trends(&maxima)?;
-    let (traces, trace_stats) = traces(&cases, raw_traces)?;
+    let cases = cases::cases(list.clone(), res.clone())?;
+    let ok = cases::finished(list, res);
+    let maxima = maxima::maxima(ok.clone())?;
+    let distribution = distribution::distribution(ok.clone())?;
+    let rail_maxima = rail_maxima::rail_maxima(ok)?;
+    let trends = trends::trends(&maxima)?;
+    let traces = traces::traces(&cases, raw_traces)?;
+    let trace_stats = traces::trace_stats(&traces)?;
     Ok(Tables {
         cases,
         maxima,
@@ -392,232 +157,6 @@ pub fn reduce_with_traces(
         traces,
         trace_stats,
     })
-}
-
-/// The traces with their case columns, and their statistics over the
-/// monitored zone per case, trace and rail: `samples, max_value, min_value,
-/// mean_value, rms_value = sqrt(mean(v²)), std_value = sqrt(mean(v²) −
-/// mean(v)²)`, and against the study's first case with the same trace and
-/// rail (`reference_case_id`): `max_diff_pct = 100·(max_value /
-/// reference_max_value − 1)` and `rms_diff_pct` likewise.
-fn traces(cases: &DataFrame, raw: &DataFrame) -> Result<(DataFrame, DataFrame), ReduceError> {
-    // The case columns the case list has (all of them, but in hand-made lists).
-    let names = cases.get_column_names();
-    let present: Vec<&str> = CASE_COLUMNS
-        .iter()
-        .copied()
-        .filter(|c| names.iter().any(|n| n.as_str() == *c))
-        .collect();
-    let case_cols = cases.clone().lazy().select(cols(&present));
-    let mut trace_cols = cols(&present);
-    trace_cols.extend(cols(&TRACE_COLUMNS[1..]));
-    let traces = raw
-        .clone()
-        .lazy()
-        .join(
-            case_cols,
-            [col("case_id")],
-            [col("case_id")],
-            JoinArgs::new(JoinType::Inner),
-        )
-        .select(trace_cols)
-        .sort(
-            ["case_index", "trace", "rail", "time_s"],
-            SortMultipleOptions::default(),
-        )
-        .collect()
-        .map_err(perr("traces"))?;
-    let group: Vec<&str> = [
-        "case_index",
-        "case_id",
-        "case_name",
-        "layout_name",
-        "speed_kmh",
-        "speed_mph",
-        "radius_m",
-        "cant_deficiency_mm",
-        "trace",
-        "rail",
-    ]
-    .into_iter()
-    .filter(|c| present.contains(c) || ["trace", "rail"].contains(c))
-    .collect();
-    let stats = traces
-        .clone()
-        .lazy()
-        .filter(col("in_zone"))
-        .group_by(cols(&group))
-        .agg([
-            len().alias("samples"),
-            col("value").max().alias("max_value"),
-            col("value").min().alias("min_value"),
-            col("value").mean().alias("mean_value"),
-            (col("value") * col("value")).mean().alias("mean_square"),
-        ])
-        .with_columns([
-            apply_f64(col("mean_square"), f64::sqrt).alias("rms_value"),
-            apply_f64(
-                col("mean_square") - col("mean_value") * col("mean_value"),
-                |v| v.max(0.0).sqrt(),
-            )
-            .alias("std_value"),
-        ])
-        .sort(
-            ["case_index", "trace", "rail"],
-            SortMultipleOptions::default(),
-        )
-        .collect()
-        .map_err(perr("trace statistics"))?;
-    let first = |c: &str| {
-        col(c)
-            .sort_by([col("case_index")], SortMultipleOptions::default())
-            .first()
-    };
-    let reference = stats
-        .clone()
-        .lazy()
-        .group_by([col("trace"), col("rail")])
-        .agg([
-            first("case_id").alias("reference_case_id"),
-            first("max_value").alias("reference_max_value"),
-            first("rms_value").alias("reference_rms_value"),
-        ]);
-    let mut stat_cols = cols(&group);
-    stat_cols.extend(cols(&[
-        "samples",
-        "max_value",
-        "min_value",
-        "mean_value",
-        "rms_value",
-        "std_value",
-        "reference_case_id",
-        "reference_max_value",
-        "reference_rms_value",
-        "max_diff_pct",
-        "rms_diff_pct",
-    ]));
-    let trace_stats = stats
-        .lazy()
-        .join(
-            reference,
-            [col("trace"), col("rail")],
-            [col("trace"), col("rail")],
-            JoinArgs::new(JoinType::Left),
-        )
-        .with_columns([
-            ((col("max_value") / col("reference_max_value") - lit(1.0)) * lit(100.0))
-                .alias("max_diff_pct"),
-            ((col("rms_value") / col("reference_rms_value") - lit(1.0)) * lit(100.0))
-                .alias("rms_diff_pct"),
-        ])
-        .select(stat_cols)
-        .sort(
-            ["case_index", "trace", "rail"],
-            SortMultipleOptions::default(),
-        )
-        .collect()
-        .map_err(perr("trace statistics"))?;
-    Ok((traces, trace_stats))
-}
-
-/// Least-squares fits of increase_pct against speed_kmh (see the module docs).
-fn trends(maxima: &DataFrame) -> Result<DataFrame, ReduceError> {
-    let voided = maxima
-        .clone()
-        .lazy()
-        .filter(col("voided").and(col("increase_pct").is_not_null()))
-        .select([
-            col("layout_name"),
-            col("quantity"),
-            col("speed_kmh").alias("x"),
-            col("increase_pct").alias("y"),
-        ]);
-    let pooled = concat(
-        [
-            voided.clone(),
-            voided.with_column(lit("all").alias("layout_name")),
-        ],
-        UnionArgs::default(),
-    )
-    .map_err(perr("trends"))?;
-    let fit = |data: LazyFrame, law: Law| -> LazyFrame {
-        let data = match law {
-            Law::Linear => data,
-            Law::Exponential => data
-                .filter(col("y").gt(lit(0.0)))
-                .with_column(apply_f64(col("y"), f64::ln).alias("y")),
-        };
-        let n = col("n").cast(DataType::Float64);
-        let sxx = col("sum_xx") - col("sum_x") * col("sum_x") / n.clone();
-        let sxy = col("sum_xy") - col("sum_x") * col("sum_y") / n.clone();
-        let syy = col("sum_yy") - col("sum_y") * col("sum_y") / n.clone();
-        let valid = col("n")
-            .gt_eq(lit(3))
-            .and(col("speed_max_kmh").gt(col("speed_min_kmh")));
-        let slope = when(valid.clone())
-            .then(sxy.clone() / sxx.clone())
-            .otherwise(lit(NULL).cast(DataType::Float64));
-        let r2 = when(valid.clone().and(syy.clone().gt(lit(0.0))))
-            .then(sxy.clone() * sxy / (sxx * syy))
-            .otherwise(lit(NULL).cast(DataType::Float64));
-        let fitted = data
-            .group_by([col("layout_name"), col("quantity")])
-            .agg([
-                len().alias("n"),
-                col("x").min().alias("speed_min_kmh"),
-                col("x").max().alias("speed_max_kmh"),
-                col("x").sum().alias("sum_x"),
-                col("y").sum().alias("sum_y"),
-                (col("x") * col("x")).sum().alias("sum_xx"),
-                (col("x") * col("y")).sum().alias("sum_xy"),
-                (col("y") * col("y")).sum().alias("sum_yy"),
-            ])
-            .with_column(slope.alias("b_per_kmh"))
-            .with_columns([
-                ((col("sum_y") - col("b_per_kmh") * col("sum_x")) / n).alias("a_pct"),
-                r2.alias("r2"),
-                lit(law.key()).alias("law"),
-            ]);
-        match law {
-            Law::Linear => fitted,
-            Law::Exponential => {
-                fitted.with_column(apply_f64(col("a_pct"), f64::exp).alias("a_pct"))
-            }
-        }
-    };
-    let seed = Measure::SIMULATED
-        .iter()
-        .filter_map(|m| crate::seed::trend_law(*m).map(|l| (m.key(), l.key())))
-        .fold(lit(false), |acc, (q, l)| {
-            acc.or(col("quantity").eq(lit(q)).and(col("law").eq(lit(l))))
-        });
-    concat(
-        [
-            fit(pooled.clone(), Law::Linear),
-            fit(pooled, Law::Exponential),
-        ],
-        UnionArgs::default(),
-    )
-    .map_err(perr("trends"))?
-    .with_column(seed.alias("seed_law"))
-    .select(cols(&[
-        "layout_name",
-        "quantity",
-        "law",
-        "n",
-        "speed_min_kmh",
-        "speed_max_kmh",
-        "a_pct",
-        "b_per_kmh",
-        "r2",
-        "seed_law",
-    ]))
-    .sort(
-        ["layout_name", "quantity", "law"],
-        SortMultipleOptions::default(),
-    )
-    .collect()
-    .map_err(perr("trends"))
 }
 
 impl Tables {
@@ -683,13 +222,14 @@ impl Tables {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::quantity::Quantity;
 
     /// A case list and result rows for `cases` (id, layout, voided, twin,
     /// speed km/h) with zone maxima from `value(case, quantity)` and
     /// per-sleeper rows at sleepers 20..=30 from `sleeper_value`.
     fn synthetic(
         cases: &[(&str, &str, bool, Option<&str>, f64)],
-        zone: impl Fn(usize, Measure) -> f64,
+        zone: impl Fn(usize, Quantity) -> f64,
         at_sleeper: impl Fn(usize, u32) -> f64,
         void_at: u32,
     ) -> (DataFrame, DataFrame) {
@@ -705,14 +245,14 @@ mod tests {
         .unwrap();
         let mut cols: Rows = Default::default();
         for (i, c) in cases.iter().enumerate() {
-            for m in Measure::SIMULATED {
+            for m in Quantity::SIMULATED {
                 cols.push(c, "zone", m, zone(i, m), None, 0.0);
             }
             for s in 20..=30u32 {
                 for m in [
-                    Measure::PadForce,
-                    Measure::BallastForce,
-                    Measure::RailFootStress,
+                    Quantity::PadForce,
+                    Quantity::BallastForce,
+                    Quantity::RailFootStress,
                 ] {
                     let gap = if c.2 && s == void_at { 7.0 } else { 0.0 };
                     cols.push(c, "sleeper", m, at_sleeper(i, s), Some(s), gap);
@@ -743,7 +283,7 @@ mod tests {
             &mut self,
             c: &(&str, &str, bool, Option<&str>, f64),
             scope: &str,
-            m: Measure,
+            m: Quantity,
             v: f64,
             sleeper: Option<u32>,
             gap: f64,
@@ -784,7 +324,7 @@ mod tests {
                 "wall_time_s" => vec![1.0; n],
                 "scope" => self.scope.clone(),
                 "quantity" => self.q.clone(),
-                "unit" => self.q.iter().map(|q| Measure::from_key(q).unwrap().unit()).collect::<Vec<_>>(),
+                "unit" => self.q.iter().map(|q| Quantity::from_key(q).unwrap().unit()).collect::<Vec<_>>(),
                 "max_value" => self.v.clone(),
                 "sleeper" => self.sleeper.clone(),
                 "wheel" => vec![None::<u32>; n],
@@ -818,7 +358,7 @@ mod tests {
             ("v2", "one", true, Some("n2"), 150.0),
         ];
         // Nominal maxima 100 + speed; voided 1.2x and 1.5x their twins.
-        let zone = |i: usize, _m: Measure| match i {
+        let zone = |i: usize, _m: Quantity| match i {
             0 => 200.0,
             1 => 240.0,
             2 => 250.0,
@@ -928,13 +468,13 @@ mod tests {
                 ]
             })
             .collect();
-        let zone = |i: usize, m: Measure| {
+        let zone = |i: usize, m: Quantity| {
             if i % 2 == 0 {
                 return 100.0;
             }
             let v = speeds[i / 2];
             let inc = match m {
-                Measure::WheelRailForce => 5.0 * (0.01 * v).exp(),
+                Quantity::WheelRailForce => 5.0 * (0.01 * v).exp(),
                 _ => 2.0 + 0.3 * v,
             };
             100.0 * (1.0 + inc / 100.0)
@@ -1014,7 +554,14 @@ mod tests {
         let mut rows: Rows = Default::default();
         for (i, c) in cases.iter().enumerate() {
             for (rail, v) in [("high", [100.0, 130.0]), ("low", [80.0, 120.0])] {
-                rows.push(c, "rail", Measure::LateralBallastForce, v[i], Some(25), 0.0);
+                rows.push(
+                    c,
+                    "rail",
+                    Quantity::LateralBallastForce,
+                    v[i],
+                    Some(25),
+                    0.0,
+                );
                 *rows.rail.last_mut().unwrap() = rail.into();
             }
         }
@@ -1078,7 +625,8 @@ mod tests {
             "in_zone" => z,
         )
         .unwrap();
-        let (samples, s) = traces(&list, &raw).unwrap();
+        let samples = traces::traces(&list, &raw).unwrap();
+        let s = traces::trace_stats(&samples).unwrap();
         assert_eq!(samples.height(), m);
         assert_eq!(s.height(), 2);
         let rms = col_f64(&s, "rms_value");

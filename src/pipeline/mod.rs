@@ -1,5 +1,5 @@
 //! The pipeline: from a study file to per-case result files (stages 1 and
-//! 2 of `../shared/design/ARCHITECTURE.md`), and the site assessment.
+//! 2 of the four: plan, simulate, reduce, report), and the site assessment.
 //!
 //! ```text
 //! study.yaml ──► plan (layouts × run matrix × nominal twins, stable ids)

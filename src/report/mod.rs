@@ -18,8 +18,9 @@
 //! stiffness of the study (Fig. 3).
 //!
 //! The report draws; it does not decide. The pass/fail tables come from
-//! [`crate::verdict`], the receptance curves are computed before the report
-//! is written, and every section reads the reduced tables:
+//! [`crate::verdict`], and every section reads the reduced tables (the
+//! receptance section also evaluates the track model of
+//! [`ReportInput::track`] at its frequencies):
 //!
 //! - [`sections::summary`]: the study in one paragraph, the failed cases;
 //! - [`sections::compliance`]: the layouts against the standard;

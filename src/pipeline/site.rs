@@ -479,6 +479,21 @@ pub fn assess(
 
 impl fmt::Display for Assessment {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.write_header(f)?;
+        writeln!(f)?;
+        self.write_speeds(f)?;
+        writeln!(f)?;
+        writeln!(f, "recommendation: {}", self.recommendation)?;
+        for r in &self.reasons {
+            writeln!(f, "  {r}")?;
+        }
+        Ok(())
+    }
+}
+
+impl Assessment {
+    /// The site, its layout, the criteria and the runs, one line each.
+    fn write_header(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
             "site {}{} ({})",
@@ -538,10 +553,13 @@ impl fmt::Display for Assessment {
             "{} cases simulated in {:.1} s (voided site and its nominal twin at each speed)",
             self.cases_run, self.simulation_wall_time_s
         )?;
-        writeln!(f)?;
-        // The columns: the vertical quantities, and on a curve those
-        // lateral ones the engineer reads first.
-        let shown: Vec<Quantity> = Quantity::SIMULATED
+        Ok(())
+    }
+
+    /// The quantities in the table of speeds: the vertical ones, and on a
+    /// curve those lateral ones the engineer reads first.
+    fn shown(&self) -> Vec<Quantity> {
+        Quantity::SIMULATED
             .into_iter()
             .chain(
                 [
@@ -557,7 +575,13 @@ impl fmt::Display for Assessment {
                         .any(|c| c.maxima.iter().any(|x| x.quantity == *m))
                 }),
             )
-            .collect();
+            .collect()
+    }
+
+    /// The table of the candidate speeds.
+    fn write_speeds(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let curve = self.radius != "tangent";
+        let shown = self.shown();
         let headers: Vec<String> = shown
             .iter()
             .map(|m| format!("{} ({})", m.label(), m.unit()))
@@ -620,11 +644,6 @@ impl fmt::Display for Assessment {
                     format!("EXCEEDED: {}", failed.join(", "))
                 }
             )?;
-        }
-        writeln!(f)?;
-        writeln!(f, "recommendation: {}", self.recommendation)?;
-        for r in &self.reasons {
-            writeln!(f, "  {r}")?;
         }
         Ok(())
     }

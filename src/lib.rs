@@ -12,6 +12,31 @@
 //! sits a four-stage pipeline: void layouts from sleeper standards held as
 //! data, simulation, reduction with polars, and reports.
 //!
+//! # Map: the four stages and where they live
+//!
+//! | stage | module | principal types and functions |
+//! |---|---|---|
+//! | 1 plan | [`standards`], [`pipeline::plan`] | [`standards::Standard`] (rules as data), [`standards::generate()`], [`pipeline::plan::Study`] → [`pipeline::plan::Plan`] of [`pipeline::plan::PlannedCase`]s, `study.json` ([`pipeline::plan::StudyMeta`]) |
+//! | 2 simulate | [`pipeline::sweep`], [`case`], [`solver`] | [`pipeline::sweep::simulate`] (rayon, atomic files, resume); [`case::CaseFile`] → [`case::run_case`] → [`case::CaseOutput`] and `summary.json` ([`case::CaseSummary`]); [`solver::run::run`] over a [`solver::Method`] ([`solver::vertical::VerticalMethod`] or [`solver::full::FullMethod`]) into one [`solver::RunResult`] |
+//! | 3 reduce | [`pipeline::results`], [`reduce`] | [`pipeline::results::read_results`], [`reduce::reduce`] → [`reduce::Tables`] (polars) |
+//! | 4 report | [`verdict`], [`report`] | [`verdict::Limits`], [`verdict::compliance`], [`verdict::speed`] (what passes, decided once); [`report::write`] of a [`report::ReportInput`] (what is drawn) |
+//!
+//! [`pipeline::stages`] chains the stages as the commands run them
+//! (`simulate`, `reduce`, `report`, `run`, `assess`); [`pipeline::site`]
+//! is `assess`, one inspected site. The binary (`src/cli/`) parses
+//! arguments, shows progress and prints.
+//!
+//! Below the stages, the models: [`track`] (the flexible track: Timoshenko
+//! rails on pads, sleepers, ballast, voids; [`track::TrackModel`]),
+//! [`vehicle`] (the multibody vehicle file and its assembly,
+//! [`vehicle::VehicleSystem`]), [`contact`] (profiles, contact geometry
+//! tables, Hertz, Kalker, FASTSIM), [`analytic`] (closed-form and
+//! semi-analytic reference solutions and the canonical problems tests and
+//! benches share). At the bottom: [`quantity`] (the recorded quantities and
+//! their column names), [`schema`] (the names stages share), [`seed`] (the
+//! seed paper's findings), [`embedded`] (the built-in inputs), [`table`],
+//! [`fsio`] (atomic files), [`sparse`]. No module imports one above it.
+//!
 //! Conventions (axes, signs, rails) are fixed once in [`frame`]; quantities
 //! with units are read by [`units`]; input files by [`config`].
 
@@ -39,3 +64,4 @@ pub mod table;
 pub mod track;
 pub mod units;
 pub mod vehicle;
+pub mod verdict;

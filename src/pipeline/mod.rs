@@ -1,5 +1,5 @@
-//! The pipeline: a study file through its four stages, and the site
-//! assessment.
+//! The pipeline: a study file through its four stages (plan, simulate,
+//! reduce, report), and the site assessment.
 //!
 //! ```text
 //! study.yaml ──► plan (layouts × run matrix × nominal twins, stable ids)       stage 1
@@ -33,10 +33,6 @@ pub mod site;
 pub mod stages;
 pub mod sweep;
 
-/// The old name of [`plan`].
-// TEMP: for the redesign's parallel branches; removed at merge.
-pub use plan as study;
-
 use crate::config::ConfigError;
 
 /// A pipeline stage that could not run.
@@ -66,6 +62,9 @@ pub enum PipelineError {
     /// The report.
     #[error(transparent)]
     Report(#[from] crate::report::ReportError),
+    /// A verdict (limit checks, compliance, the recommended speed).
+    #[error(transparent)]
+    Verdict(#[from] crate::verdict::VerdictError),
     /// A results folder that does not hold what it should.
     #[error("{0}")]
     Results(String),
@@ -74,11 +73,12 @@ pub enum PipelineError {
 /// What the report needs from a study's description (`study.json`): the
 /// standard, limits, layouts and track, resolved as the study resolved them.
 pub fn report_input(
-    meta: &study::StudyMeta,
+    meta: &plan::StudyMeta,
     command: String,
 ) -> Result<crate::report::ReportInput, PipelineError> {
     use crate::embedded::Kind;
-    use crate::report::{ReportInput, ReportLayout, ReportTrack};
+    use crate::report::{ReportInput, ReportTrack};
+    use crate::verdict::{Criteria, compliance::StudyLayout};
     let base = meta.base_dir.as_ref().map(std::path::PathBuf::from);
     let base = base.as_deref();
     let standard = crate::standards::Standard::load(&crate::embedded::resolve_in(
@@ -86,7 +86,7 @@ pub fn report_input(
         &meta.standard,
         base,
     )?)?;
-    let limits = crate::reduce::limits::Limits::resolve(&meta.limits, base)?;
+    let limits = crate::verdict::Limits::resolve(&meta.limits, base)?;
     let radius = meta
         .radius
         .parse()
@@ -95,7 +95,7 @@ pub fn report_input(
         .layouts
         .iter()
         .map(|l| {
-            Ok(ReportLayout {
+            Ok(StudyLayout {
                 name: l.name.clone(),
                 source: l.source.clone(),
                 layout: l.checked.layout()?,
@@ -121,9 +121,11 @@ pub fn report_input(
         description: meta.description.clone(),
         origin: meta.origin.clone(),
         program: meta.program.clone(),
-        standard,
-        radius,
-        limits,
+        criteria: Criteria {
+            standard,
+            radius,
+            limits,
+        },
         layouts,
         track,
         command,

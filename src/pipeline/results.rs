@@ -41,10 +41,10 @@
 //! Traces (a study's `traces:`): read back from the histories
 //! `OUT/cases/<case_id>/wheels.parquet` and `summary.json` (its
 //! `monitored_zone_m`) by [`read_results`], with the columns
-//! [`crate::reduce::TRACE_COLUMNS`].
+//! [`crate::schema::TRACE_COLUMNS`].
 
 use super::PipelineError;
-use super::study::{BUILD, PROGRAM, Plan, PlannedCase, StudyMeta};
+use super::plan::{BUILD, PROGRAM, Plan, PlannedCase, StudyMeta};
 use crate::case::CaseOutput;
 use crate::case::files::{WHEELS_FILE, read_summary};
 use crate::frame::Rail;
@@ -336,7 +336,7 @@ pub struct ResultSet {
     /// Result files found.
     pub files: usize,
     /// The traces the study asks for, read from the cases' histories
-    /// (columns [`crate::reduce::TRACE_COLUMNS`]; empty without `traces:`).
+    /// (columns [`crate::schema::TRACE_COLUMNS`]; empty without `traces:`).
     pub traces: DataFrame,
 }
 
@@ -433,7 +433,7 @@ pub fn read_results(dirs: &[PathBuf]) -> Result<ResultSet, PipelineError> {
 /// folder that holds them), with `in_zone` from the case's monitored zone.
 fn read_traces(
     dirs: &[PathBuf],
-    specs: &[super::study::TraceSpec],
+    specs: &[super::plan::TraceSpec],
     cases: &DataFrame,
 ) -> Result<DataFrame, PipelineError> {
     if specs.is_empty() {
@@ -557,6 +557,20 @@ fn empty_results() -> DataFrame {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_case_list_has_the_columns_schema_declares() {
+        // One list of the case list's columns (schema.rs) for stage 1's
+        // writer and stages 3-4's readers: a column written here but not
+        // declared there, or the other way round, fails.
+        let plan = crate::pipeline::plan::Study::resolve("quick")
+            .unwrap()
+            .plan()
+            .unwrap();
+        let df = case_list(&plan).unwrap();
+        let names: Vec<&str> = df.get_column_names().iter().map(|c| c.as_str()).collect();
+        assert_eq!(names, crate::schema::CASE_LIST_COLUMNS);
+    }
 
     #[test]
     fn a_result_of_another_build_is_not_finished() {

@@ -9,7 +9,7 @@
 //!   ([`crate::fsio`]): a file that exists is complete, so a killed sweep
 //!   loses at most the cases that were running.
 //! - A rerun skips every case whose file holds `status = ok` and was made
-//!   by this build ([`super::study::BUILD`], a fingerprint of the source
+//!   by this build ([`super::plan::BUILD`], a fingerprint of the source
 //!   that computes results); failed cases, and finished ones of another
 //!   build (stale after a solver change), are run again.
 //! - A case that fails (a bad input found late, a solver error, even a
@@ -20,8 +20,8 @@
 //!   speeds); the union of the N shards is the whole list.
 
 use super::PipelineError;
+use super::plan::{Plan, PlannedCase};
 use super::results::{Prior, case_file, case_frame, prior_result, write_case_list};
-use super::study::{Plan, PlannedCase};
 use crate::case::{CaseOutput, run_case};
 use crate::table::{TableError, write_parquet};
 use rayon::prelude::*;

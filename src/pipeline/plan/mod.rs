@@ -33,17 +33,14 @@ mod matrix;
 pub mod meta;
 mod section;
 
+pub(crate) use case_id::hex;
 pub use file::{GenerateSpec, LayoutSpec, StudyFile, TRACE_WHEEL_COLUMNS, TraceSpec};
 pub use meta::{LayoutMeta, LayoutRecord, PROGRAM, StudyMeta};
 pub use section::voided_pattern;
-// TEMP: for the redesign's parallel branches (site.rs imports them from
-// here); removed at merge.
-pub(crate) use crate::config::top_level_key;
-pub(crate) use case_id::hex;
 
 use super::PipelineError;
 use crate::case::CaseFile;
-use crate::config::{ConfigError, parse_yaml};
+use crate::config::{ConfigError, parse_yaml, top_level_key};
 use crate::embedded::{self, Kind, resolve_in};
 use crate::standards::{Radius, Standard};
 use crate::track::TrackParams;

@@ -4,16 +4,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
+use voidtrack::analytic::problems::{BENCH_FULL_CASE, BENCH_VERTICAL_CASE};
 use voidtrack::case::{CaseFile, run_case};
 
 fn bench_run(c: &mut Criterion) {
-    let case = CaseFile::from_yaml(
-        "vehicle: class91\nspeed: 200 km/h\nballast_stiffness: 100 kN/mm\n\
-         layout: SSSSSSSSSSSSSSSSSSSSSSVSSVSSVSSSSSSSSSSSSSSSSSSSSS\n\
-         outputs: {histories: false}\n",
-        "bench",
-    )
-    .unwrap();
+    let case = CaseFile::from_yaml(BENCH_VERTICAL_CASE, "bench").unwrap();
     let mut g = c.benchmark_group("solver");
     g.sample_size(10);
     g.bench_function(
@@ -27,13 +22,7 @@ fn bench_full(c: &mut Criterion) {
     // Issue 7: one full 3D run over the 50-sleeper voided track at 200 km/h
     // on a curve, FASTSIM at every wheel (R 1200 m, 150 mm cant: the seed's
     // highest-speed curved case), histories off.
-    let case = CaseFile::from_yaml(
-        "vehicle: class91\nspeed: 125 mph\nradius: 1200 m\ncant: 150 mm\nballast_stiffness: 100 kN/mm\n\
-         layout: SSSSSSSSSSSSSSSSSSSSSSSSSVSSSSSSSSSSSSSSSSSSSSSSSS\n\
-         outputs: {histories: false}\n",
-        "bench",
-    )
-    .unwrap();
+    let case = CaseFile::from_yaml(BENCH_FULL_CASE, "bench").unwrap();
     let mut g = c.benchmark_group("solver-full");
     g.sample_size(10);
     g.bench_function("class91 3D, R 1200 m, 200 km/h, one void, FASTSIM", |b| {

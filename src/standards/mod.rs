@@ -295,16 +295,9 @@ pub enum StandardError {
     },
 }
 
-/// A number without trailing zeros for messages (`60`, `18.288`, `0.65`).
-pub(crate) fn trim_number(v: f64) -> String {
-    let s = format!("{v:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
-}
+/// A number without trailing zeros for messages (`60`, `18.288`, `0.65`):
+/// the tables' [`crate::quantity::trim_number`].
+pub(crate) use crate::quantity::trim_number;
 
 #[cfg(test)]
 mod tests {

@@ -8,23 +8,24 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-/// An I/O failure with the path it concerns.
+/// An I/O failure with the path it concerns. Its message holds the
+/// underlying error's (which is therefore not also its `source`: an error
+/// chain printed in full would say it twice).
 #[derive(Debug, thiserror::Error)]
-#[error("{path}: {source}")]
+#[error("{path}: {error}")]
 pub struct FileError {
     /// The file or folder.
     pub path: PathBuf,
     /// The underlying error.
-    #[source]
-    pub source: io::Error,
+    pub error: io::Error,
 }
 
 impl FileError {
-    /// Wraps `source` with `path`.
-    pub fn new(path: &Path, source: io::Error) -> Self {
+    /// Wraps `error` with `path`.
+    pub fn new(path: &Path, error: io::Error) -> Self {
         FileError {
             path: path.to_path_buf(),
-            source,
+            error,
         }
     }
 }
@@ -54,6 +55,7 @@ where
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         fs::create_dir_all(dir).map_err(|e| FileError::new(dir, e))?;
     }
+    refuse_non_file(path)?;
     let tmp = temp_name(path);
     let result = (|| {
         let file = fs::File::create(&tmp)?;
@@ -68,6 +70,34 @@ where
         return Err(FileError::new(path, e));
     }
     Ok(())
+}
+
+/// Errors when `path` exists and is not a regular file: a symlink, a
+/// device (`/dev/full`), a folder or a pipe is never replaced by the
+/// rename (it would turn a device node or a link into a plain file and
+/// report success).
+fn refuse_non_file(path: &Path) -> Result<(), FileError> {
+    match fs::symlink_metadata(path) {
+        Ok(m) if !m.file_type().is_file() => {
+            let what = if m.file_type().is_symlink() {
+                "a symbolic link"
+            } else if m.is_dir() {
+                "a folder"
+            } else {
+                "a device, pipe or socket"
+            };
+            Err(FileError::new(
+                path,
+                io::Error::new(
+                    io::ErrorKind::AlreadyExists,
+                    format!(
+                        "exists and is {what}, not a regular file: nothing is written over it (give the path of a new or a regular file)"
+                    ),
+                ),
+            ))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Writes `bytes` to `path` atomically.
@@ -93,5 +123,38 @@ mod tests {
         assert_eq!(fs::read(&p).unwrap(), b"hello", "old content kept");
         let leftovers: Vec<_> = fs::read_dir(p.parent().unwrap()).unwrap().collect();
         assert_eq!(leftovers.len(), 1, "no temporary file left behind");
+    }
+
+    #[test]
+    fn never_writes_over_what_is_not_a_regular_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("target.txt");
+        write_bytes_atomic(&target, b"kept").unwrap();
+        // A symbolic link to a regular file: refused, link and file kept.
+        let link = dir.path().join("link.txt");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let e = write_bytes_atomic(&link, b"new").unwrap_err().to_string();
+        assert!(e.contains("link.txt") && e.contains("symbolic link"), "{e}");
+        assert!(
+            fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(fs::read(&target).unwrap(), b"kept");
+        // A folder.
+        let sub = dir.path().join("sub");
+        fs::create_dir(&sub).unwrap();
+        let e = write_bytes_atomic(&sub, b"new").unwrap_err().to_string();
+        assert!(e.contains("a folder"), "{e}");
+        // A device node.
+        let e = write_bytes_atomic(Path::new("/dev/null"), b"new")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("/dev/null") && e.contains("device"), "{e}");
+        assert!(!fs::metadata("/dev/null").unwrap().is_file());
+        // A regular file is replaced.
+        write_bytes_atomic(&target, b"new").unwrap();
+        assert_eq!(fs::read(&target).unwrap(), b"new");
     }
 }

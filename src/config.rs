@@ -69,6 +69,36 @@ pub fn parse_yaml<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, Co
     })
 }
 
+/// The longest name that becomes part of a file or folder name (a study,
+/// a site, a layout), in characters.
+pub const MAX_NAME_LEN: usize = 64;
+
+/// Checks a name that becomes part of a path (a study names its report
+/// folder, a layout its figures, a site its temporary results folder):
+/// letters, digits, `-` and `_`, 1 to [`MAX_NAME_LEN`] characters, so
+/// that it can never leave its folder (`../x`) or name a hidden file.
+/// `what` is the kind of name and `why` the path it names, for the message.
+pub fn check_name(name: &str, what: &str, why: &str) -> Result<(), String> {
+    let ok = !name.is_empty()
+        && name.len() <= MAX_NAME_LEN
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+    if ok {
+        Ok(())
+    } else {
+        let shown: String = name.chars().take(MAX_NAME_LEN + 8).collect();
+        let more = if name.chars().count() > MAX_NAME_LEN + 8 {
+            "…"
+        } else {
+            ""
+        };
+        Err(format!(
+            "`{shown}{more}`: a {what} name is letters, digits, `-` and `_`, 1 to {MAX_NAME_LEN} characters ({why})"
+        ))
+    }
+}
+
 /// True when YAML `text` is a mapping with the top-level key `key`: how a
 /// study or site file is told from a case file.
 pub(crate) fn top_level_key(text: &str, key: &str) -> bool {
@@ -164,6 +194,28 @@ impl Checker {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_name_in_a_path_cannot_leave_its_folder() {
+        for ok in ["seed-tangent", "a_1", &"x".repeat(MAX_NAME_LEN)] {
+            assert!(check_name(ok, "study", "it names the report folder").is_ok());
+        }
+        for bad in [
+            "",
+            "../x",
+            "a/b",
+            ".hidden",
+            "a b",
+            "x.svg",
+            &"x".repeat(MAX_NAME_LEN + 1),
+        ] {
+            let e = check_name(bad, "layout", "it names the layout's figures").unwrap_err();
+            assert!(e.contains("a layout name is letters, digits"), "{e}");
+        }
+        // A long name is not copied whole into the message.
+        let e = check_name(&"y".repeat(1 << 20), "site", "its folder").unwrap_err();
+        assert!(e.len() < 300, "{}", e.len());
+    }
     use crate::units::Length;
     use serde::Deserialize;
 

@@ -51,7 +51,7 @@ use super::plan::{LayoutSpec, Study, StudyFile, hex};
 use super::results::read_results;
 use super::sweep::{Event, Shard, SweepSummary, simulate};
 use crate::case::MAX_CANT;
-use crate::config::{ConfigError, parse_yaml, top_level_key};
+use crate::config::{ConfigError, check_name, parse_yaml, top_level_key};
 use crate::embedded::{self, Kind};
 use crate::quantity::{Quantity, trim_number};
 use crate::reduce::reduce;
@@ -164,20 +164,8 @@ impl Site {
     pub fn parse(text: &str, origin: &str, base_dir: Option<PathBuf>) -> Result<Site, ConfigError> {
         let file: SiteFile = parse_yaml(text, origin)?;
         let err = |p: &str, m: String| ConfigError::new(origin, p, m);
-        if file.site.is_empty()
-            || !file
-                .site
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-        {
-            return Err(err(
-                "site",
-                format!(
-                    "`{}`: a site name is letters, digits, `-` and `_`",
-                    file.site
-                ),
-            ));
-        }
+        check_name(&file.site, "site", "it names the site's results folder")
+            .map_err(|m| err("site", m))?;
         if file.line_speed.0.is_nan() || file.line_speed.0 <= 0.0 {
             return Err(err("line_speed", "must be > 0".into()));
         }

@@ -44,7 +44,7 @@
 //! field the study sets itself).
 
 use super::matrix::key_name;
-use crate::config::ConfigError;
+use crate::config::{ConfigError, check_name};
 use crate::embedded;
 use crate::schema::NOMINAL_LAYOUT;
 use crate::standards::layout::parse_pattern;
@@ -198,20 +198,8 @@ impl StudyFile {
     /// The name, the radius, the gap, and layouts or nominal cases.
     fn check_top(&self, origin: &str) -> Result<(), ConfigError> {
         let err = |path: &str, msg: String| ConfigError::new(origin, path, msg);
-        if self.study.is_empty()
-            || !self
-                .study
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-        {
-            return Err(err(
-                "study",
-                format!(
-                    "`{}`: a study name is letters, digits, `-` and `_` (it names the report folder)",
-                    self.study
-                ),
-            ));
-        }
+        check_name(&self.study, "study", "it names the report folder")
+            .map_err(|m| err("study", m))?;
         self.radius
             .parse::<Radius>()
             .map_err(|e| err("radius", e))?;
@@ -276,6 +264,8 @@ impl StudyFile {
                     ),
                 ));
             }
+            check_name(&l.name, "layout", "it names the layout's figures")
+                .map_err(|m| err(&format!("{at}.name"), m))?;
             if l.name.is_empty() || l.name == NOMINAL_LAYOUT {
                 return Err(err(
                     &format!("{at}.name"),

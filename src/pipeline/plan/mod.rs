@@ -614,6 +614,21 @@ matrix: [{speed: 85 mph}]
                 "matrix[0].speed",
             ),
             (format!("{SMALL}colour: red\n"), "."),
+            // Names that become part of a path cannot leave their folder.
+            (
+                SMALL.replace(
+                    "{name: one, pattern: V}",
+                    "{name: ../../../tmp/x, pattern: V}",
+                ),
+                "layouts[0].name",
+            ),
+            (
+                SMALL.replace(
+                    "{name: one, pattern: V}",
+                    &format!("{{name: {}, pattern: V}}", "a".repeat(65)),
+                ),
+                "layouts[0].name",
+            ),
         ];
         for (text, path) in cases {
             let e = Study::parse(&text, "t.yaml", None).unwrap_err();

@@ -54,6 +54,9 @@ pub fn run_reduce(a: ReduceArgs) -> anyhow::Result<Verdict> {
     let reduced = stages::reduce_dir(&a.dirs, &out)?;
     print_reduced(&reduced);
     print_increases(&reduced);
+    if reduced.none_ok() {
+        anyhow::bail!("{}", reduced.none_ok_message());
+    }
     Ok(Verdict::from_ok(reduced.all_ok()))
 }
 
@@ -123,6 +126,9 @@ pub fn run(a: RunArgs) -> anyhow::Result<Verdict> {
         }
     })?;
     say!("done in {:.1} s", t0.elapsed().as_secs_f64());
+    if outcome.reduced.none_ok() {
+        anyhow::bail!("{}", outcome.reduced.none_ok_message());
+    }
     Ok(Verdict::from_ok(outcome.all_ok()))
 }
 

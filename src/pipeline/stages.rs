@@ -86,6 +86,27 @@ impl Reduced {
         self.statuses.keys().all(|s| s == "ok")
             && self.statuses.values().sum::<usize>() == self.tables.cases.height()
     }
+
+    /// True when the study has cases and not one of them finished ok: no
+    /// result to judge, an error (exit 2), not a verdict.
+    pub fn none_ok(&self) -> bool {
+        self.statuses.values().sum::<usize>() > 0 && !self.statuses.contains_key("ok")
+    }
+
+    /// What a study none of whose cases finished says: the counts by
+    /// status.
+    pub fn none_ok_message(&self) -> String {
+        let counts: Vec<String> = self
+            .statuses
+            .iter()
+            .map(|(s, n)| format!("{s}: {n}"))
+            .collect();
+        format!(
+            "no case of the study finished ({}): there is nothing to judge; see the errors above and the cases table in {}",
+            counts.join(", "),
+            self.out.display()
+        )
+    }
 }
 
 /// One voided case's maxima and their increases against its nominal twin.

@@ -1295,3 +1295,41 @@ fn traces_need_histories_and_known_columns() {
         assert!(err.contains(what), "{what}: {err}");
     }
 }
+
+#[test]
+fn a_study_none_of_whose_cases_finish_is_an_error_not_a_verdict() {
+    // Every case fails: there is nothing to judge, so exit 2 (an error),
+    // not 1 (a verdict), with the counts; one good case among them is a
+    // verdict again (a_failing_case_is_an_error_row_and_the_sweep_goes_on).
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(
+        tmp.path().join("bad-irregularity.csv"),
+        "position_m,vertical_mm\n0,0\n2,0.1\n1,0\n",
+    )
+    .unwrap();
+    let study = write_study(
+        tmp.path(),
+        r#"
+study: it-all-fail
+case: {vehicle: class91, outputs: {histories: false}, irregularity: bad-irregularity.csv}
+layouts: [{name: one-void, pattern: V}]
+matrix:
+  - {speed: 100 mph}
+"#,
+    );
+    let (code, out, err) = run(voidtrack()
+        .arg("run")
+        .arg(&study)
+        .arg("--out")
+        .arg(tmp.path().join("report"))
+        .arg("--results")
+        .arg(tmp.path().join("results")));
+    assert_eq!(code, 2, "{out}{err}");
+    assert!(
+        err.contains("no case of the study finished (error: 2)"),
+        "{err}"
+    );
+    let (code, _, err) = run(voidtrack().arg("reduce").arg(tmp.path().join("results")));
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no case of the study finished"), "{err}");
+}

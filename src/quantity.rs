@@ -69,6 +69,13 @@ impl Quantity {
         )
     }
 
+    /// Whether its maximum over the monitored zone is taken along the whole
+    /// rail (at every rail node of the zone and under each wheel in it), not
+    /// only above the sleepers: the rail stresses.
+    pub fn along_rail(self) -> bool {
+        matches!(self, Quantity::RailFootStress | Quantity::RailLateralStress)
+    }
+
     /// The name in tables and files (`wheel_rail_force`).
     pub fn key(self) -> &'static str {
         match self {

@@ -100,11 +100,17 @@ pub struct VoidSummary {
 /// Where and when a maximum occurred.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExtremeSummary {
-    /// Position of the wheel or sleeper, m.
+    /// The bay of a rail stress, taken along the whole rail (bay `i` from
+    /// sleeper `i` to sleeper `i + 1`; a point above sleeper `i` is in bay `i`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bay: Option<usize>,
+    /// Position of the wheel or sleeper, m (of a rail stress: where along
+    /// the rail).
     pub position_m: f64,
     /// The rail's label.
     pub rail: String,
-    /// The sleeper (sleeper quantities).
+    /// The sleeper (sleeper quantities; of a rail stress, the sleeper
+    /// nearest to it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sleeper: Option<usize>,
     /// Time, s.
@@ -136,9 +142,10 @@ pub struct MaxSummary {
     pub lateral_pad_force_kn: Option<Option<ExtremeSummary>>,
     /// Vertical pad force, kN.
     pub pad_force_kn: Option<ExtremeSummary>,
-    /// Rail foot stress (vertical bending, tension), MPa.
+    /// Rail foot stress (vertical bending, tension), MPa: the largest along
+    /// the whole rail (every rail node of the zone and under each wheel).
     pub rail_foot_stress_mpa: Option<ExtremeSummary>,
-    /// Rail foot-edge stress (lateral bending), MPa.
+    /// Rail foot-edge stress (lateral bending), MPa, along the whole rail.
     #[serde(default, skip_serializing_if = "Option::is_none", with = "present")]
     pub rail_lateral_stress_mpa: Option<Option<ExtremeSummary>>,
     /// Wheel-rail normal force Q, kN.
@@ -261,6 +268,7 @@ impl CaseSummary {
             };
             let wheel = q.of_wheel();
             Some(Some(ExtremeSummary {
+                bay: e.bay,
                 position_m: e.x,
                 rail: geometry.rail_label(rail).to_string(),
                 sleeper: (!wheel).then_some(e.index),

@@ -292,13 +292,19 @@ fn print_case(case: &voidtrack::case::CaseFile, s: &voidtrack::case::CaseSummary
     );
     let line = |label: &str, e: Option<&Extreme>, unit: &str| {
         let Some(e) = e else { return };
-        let (at, index) = match (e.wheel, e.sleeper) {
-            (Some(w), _) => ("wheel", w),
-            (None, Some(i)) => ("sleeper", i),
-            (None, None) => return,
+        let (at, index) = match (e.wheel, e.bay, e.sleeper) {
+            (Some(w), _, _) => ("wheel", w),
+            (None, Some(b), _) => ("bay", b),
+            (None, None, Some(i)) => ("sleeper", i),
+            (None, None, None) => return,
+        };
+        let x = if e.bay.is_some() {
+            format!(" x = {:.3} m", e.position_m)
+        } else {
+            String::new()
         };
         println!(
-            "  max {label:<22} {:>8.2} {unit:<4} at {at} {index} ({} rail), t = {:.4} s",
+            "  max {label:<22} {:>8.2} {unit:<4} at {at} {index}{x} ({} rail), t = {:.4} s",
             e.value, e.rail, e.time_s
         );
     };

@@ -29,7 +29,11 @@
 //! | `sleeper_gap_mm` | the void gap under that sleeper end (sleeper rows) |
 //!
 //! `rail` is `high`/`low` on a curve, `left`/`right` on tangent track. The
-//! `rail` rows of sleeper quantities are the largest per-sleeper maxima on
+//! `zone` and `rail` rows of the rail stresses are their maxima along the
+//! whole rail (every rail node of the zone and under each wheel, every
+//! time step; `sleeper` the one nearest to it, `position_m` where), their
+//! `sleeper` rows the maxima above each sleeper. The
+//! `rail` rows of the other sleeper quantities are the largest per-sleeper maxima on
 //! that rail (every time step); those of wheel quantities (Q, |Y|, Y/Q) the
 //! largest history sample of a wheel on that rail while it is in the
 //! monitored zone (every `outputs.interval`: exact when it equals `dt`); Y/Q
@@ -217,6 +221,29 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
         Some(_) => {}
         None => per_rail.push(row),
     };
+    // Along the rail (the rail stresses): the largest on each rail.
+    for &m in &sleeper_quantities {
+        for rail in Rail::BOTH {
+            let Some(e) = r.maxima.on_rail(m, rail) else {
+                continue;
+            };
+            if e.rail.is_none() {
+                continue;
+            }
+            offer(MaxRow {
+                scope: "rail",
+                measure: Some(m),
+                value: e.value / m.si_per_unit(),
+                sleeper: Some(e.index as u32),
+                wheel: None,
+                wheelset: None,
+                rail: Some(label(rail)),
+                time_s: Some(e.time),
+                position_m: Some(e.x),
+                gap_mm: None,
+            });
+        }
+    }
     // Per sleeper and rail, with the void gap under that sleeper end.
     for s in &r.sleepers {
         for rail in Rail::BOTH {
@@ -235,11 +262,13 @@ fn max_rows(out: &CaseOutput) -> Vec<MaxRow> {
                     position_m: Some(s.x),
                     gap_mm: Some(gap),
                 };
-                offer(MaxRow {
-                    scope: "rail",
-                    gap_mm: None,
-                    ..row.clone()
-                });
+                if !m.along_rail() {
+                    offer(MaxRow {
+                        scope: "rail",
+                        gap_mm: None,
+                        ..row.clone()
+                    });
+                }
                 rows.push(row);
             }
         }

@@ -17,12 +17,18 @@
 //! | lateral pad force | `|F|` | `F`, +y |
 //! | ballast force | vertical ballast force (compression) | the same |
 //! | lateral ballast force | `|F|` | `F`, +y |
-//! | rail foot stress | vertical bending, tension at the foot | the same |
-//! | rail lateral stress | lateral bending at the foot edge | the same |
+//! | rail foot stress | vertical bending, tension at the foot | the same, above each sleeper |
+//! | rail lateral stress | lateral bending at the foot edge | the same, above each sleeper |
 //!
 //! The rail's moments come from the element end forces with the wheel
-//! loads inside the elements ([`crate::track::response`]). The per-sleeper
-//! maxima of the lateral quantities start at zero, the others at −∞.
+//! loads inside the elements ([`crate::track::response`]). The zone maxima
+//! of the rail stresses ([`Quantity::along_rail`]) are taken along the
+//! whole rail: at every rail node of the monitored zone and under each
+//! wheel in it (where the moment peaks, inside an element), overall and
+//! per rail ([`Maxima::on_rail`]), with the bay they are in; their
+//! per-sleeper maxima and histories are the values above each sleeper (the
+//! distribution around a void). The per-sleeper maxima of the lateral
+//! quantities start at zero, the others at −∞.
 //! Adding a quantity: its [`Quantity`], its line in `wheel_quantity` or
 //! `sleeper_quantity` (and [`History::wheel_value`] if its table column is
 //! derived), and its column name in the case files.
@@ -36,6 +42,7 @@ use super::state::TrackState;
 use super::stats::Stats;
 use crate::frame::Rail;
 use crate::quantity::Quantity;
+use crate::track::TrackModel;
 use crate::track::model::RailPoint;
 use crate::track::response::{PointForce, SleeperForces};
 
@@ -47,8 +54,12 @@ const N: usize = Quantity::ALL.len();
 pub struct Extreme {
     /// The value (SI).
     pub value: f64,
-    /// Wheel or sleeper index.
+    /// Wheel or sleeper index (for a maximum along the rail, the sleeper
+    /// nearest to it).
     pub index: usize,
+    /// The bay of a maximum along the rail (bay `i` from sleeper `i` to
+    /// `i + 1`; none for the other quantities).
+    pub bay: Option<usize>,
     /// The rail (none: never offered).
     pub rail: Option<Rail>,
     /// Time, s.
@@ -63,6 +74,7 @@ impl Extreme {
             *self = Extreme {
                 value,
                 index,
+                bay: None,
                 rail: Some(rail),
                 time,
                 x,
@@ -145,6 +157,8 @@ fn sleeper_floor(q: Quantity) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct Maxima {
     values: [Extreme; N],
+    /// Per rail `[left, right]`, of the quantities taken along the rail.
+    rails: [[Extreme; 2]; N],
     recorded: [bool; N],
 }
 
@@ -153,6 +167,12 @@ impl Maxima {
     /// it was never offered, e.g. Y/Q with no wheel above 1 kN).
     pub fn get(&self, q: Quantity) -> Option<&Extreme> {
         self.recorded[q as usize].then(|| &self.values[q as usize])
+    }
+
+    /// The maximum of `q` on `rail` along the whole rail, if `q` is taken
+    /// along the rail ([`Quantity::along_rail`]) and the run recorded it.
+    pub fn on_rail(&self, q: Quantity, rail: Rail) -> Option<&Extreme> {
+        (q.along_rail() && self.recorded[q as usize]).then(|| &self.rails[q as usize][rail.index()])
     }
 }
 
@@ -306,6 +326,8 @@ pub(crate) struct Recorder {
     sleeper_quantities: Vec<Quantity>,
     foot_stress: bool,
     edge_stress: bool,
+    /// The first and last rail node of the monitored zone.
+    zone_nodes: Option<(usize, usize)>,
     maxima: Maxima,
     sleepers: Vec<SleeperMaxima>,
     history: History,
@@ -376,10 +398,15 @@ impl Recorder {
             channels,
             foot_stress: channels.has(Quantity::RailFootStress),
             edge_stress: channels.has(Quantity::RailLateralStress),
+            zone_nodes: match track {
+                TrackRef::Flexible(m) => m.nodes_within(spec.monitor),
+                TrackRef::Moving(_) => None,
+            },
             wheel_quantities,
             sleeper_quantities,
             maxima: Maxima {
                 values: [Extreme::default(); N],
+                rails: [[Extreme::default(); 2]; N],
                 recorded,
             },
             sleepers,
@@ -441,7 +468,9 @@ impl Recorder {
                     for q in &self.sleeper_quantities {
                         let (value, max) = sleeper_quantity(*q, &f, r, st, sl);
                         let qi = *q as usize;
-                        self.maxima.values[qi].offer(max, i, rail, t, sm.x);
+                        if !q.along_rail() {
+                            self.maxima.values[qi].offer(max, i, rail, t, sm.x);
+                        }
                         sm.values[qi][r] = sm.values[qi][r].max(max);
                         if sample {
                             self.history.sleeper[qi][k][r].push(value);
@@ -449,6 +478,7 @@ impl Recorder {
                     }
                 }
             }
+            self.record_along_rail(m, s, t);
         }
         if sample {
             let h = &mut self.history;
@@ -468,6 +498,45 @@ impl Recorder {
                 for (w, list) in h.wheelset_lateral.iter_mut().enumerate() {
                     list.push(method.wheelset_lateral(w));
                 }
+            }
+        }
+    }
+
+    /// Offers the largest rail stresses along each rail of the monitored
+    /// zone at time `t` to the zone maxima, overall and per rail.
+    fn record_along_rail(&mut self, m: &TrackModel, s: &TrackState, t: f64) {
+        let Some(nodes) = self.zone_nodes else {
+            return;
+        };
+        let which = [self.foot_stress, self.edge_stress];
+        let quantities = [Quantity::RailFootStress, Quantity::RailLateralStress];
+        for rail in Rail::BOTH {
+            let peaks = m.rail_stress_peaks(
+                rail,
+                nodes,
+                self.monitor,
+                &s.u,
+                Some(&s.a),
+                &self.loads,
+                which,
+            );
+            for (q, peak) in quantities.iter().zip(peaks) {
+                let Some(p) = peak else { continue };
+                let qi = *q as usize;
+                let offered = |e: &mut Extreme| {
+                    if e.rail.is_none() || p.value > e.value {
+                        *e = Extreme {
+                            value: p.value,
+                            index: m.sleeper_nearest(p.x),
+                            bay: Some(m.bay_at(p.x)),
+                            rail: Some(rail),
+                            time: t,
+                            x: p.x,
+                        };
+                    }
+                };
+                offered(&mut self.maxima.values[qi]);
+                offered(&mut self.maxima.rails[qi][rail.index()]);
             }
         }
     }

@@ -15,6 +15,12 @@
 //! Where a pad's rotational spring puts a concentrated moment on a node, the
 //! moment differs on the two sides of the node; the side with the larger
 //! magnitude is reported.
+//!
+//! Along a stretch of rail ([`TrackModel::rail_stress_peaks`]): the largest
+//! stresses over its nodes and under the point forces on it. Under a wheel
+//! the moment peaks inside the element, where a node does not see it: by
+//! the element's equilibrium, `M(ξ)` is the straight line between the end
+//! moments less the simply supported element's moment under its loads.
 
 use super::model::{RailDof, RailPoint, SleeperDof, TrackModel};
 use crate::frame::Rail;
@@ -53,6 +59,15 @@ pub struct SleeperForces {
     pub ballast_vertical: [f64; 2],
     /// Lateral ballast force per end, N (force of the sleeper on the ballast, +y).
     pub ballast_lateral: [f64; 2],
+}
+
+/// The largest rail stress along a stretch of rail, and where.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StressPeak {
+    /// The stress, Pa (foot: tension positive; foot edge: magnitude).
+    pub value: f64,
+    /// Where along the track, m.
+    pub x: f64,
 }
 
 /// Moments and stresses at one rail node.
@@ -206,7 +221,33 @@ impl TrackModel {
         gravity: bool,
         loads: &[PointForce],
     ) -> f64 {
-        let n_el = self.node_x.len() - 1;
+        // Element to the left (node is its end 2) and to the right (end 1).
+        let left = node
+            .checked_sub(1)
+            .and_then(|e| self.element_end_moments(e, r, vertical, u, acc, gravity, loads));
+        let right = self.element_end_moments(node, r, vertical, u, acc, gravity, loads);
+        larger_side(left.map(|m| m[1]), right.map(|m| m[0])).unwrap_or(0.0)
+    }
+
+    /// The bending moments `[M(0), M(L)]` at both ends of element `e` of
+    /// rail `r` in the vertical (`vertical`) or horizontal plane, from its
+    /// end forces `K_e u_e + M_e a_e − f_e` (`f_e`: the self-weight when
+    /// `gravity`, and the point forces `loads` inside it); `None` when the
+    /// element does not exist or none of its DOFs is assembled.
+    #[allow(clippy::too_many_arguments)]
+    fn element_end_moments(
+        &self,
+        e: usize,
+        r: Rail,
+        vertical: bool,
+        u: &[f64],
+        acc: Option<&[f64]>,
+        gravity: bool,
+        loads: &[PointForce],
+    ) -> Option<[f64; 2]> {
+        if e + 1 >= self.node_x.len() {
+            return None;
+        }
         let el = &self.elements;
         let (kd, kr, k, m, beam) = if vertical {
             (
@@ -225,22 +266,17 @@ impl TrackModel {
                 &self.lateral_beam,
             )
         };
-        let mut best: Option<f64> = None;
-        // Element to the left (node is its end 2) and to the right (end 1).
-        for (e, end) in [(node.wrapping_sub(1), 1usize), (node, 0usize)] {
-            if e >= n_el {
-                continue;
-            }
-            let dofs = [
-                self.rail_dof(e, r, kd),
-                self.rail_dof(e, r, kr),
-                self.rail_dof(e + 1, r, kd),
-                self.rail_dof(e + 1, r, kr),
-            ];
-            if dofs.iter().all(|d| d.is_none()) {
-                continue;
-            }
-            let row = if end == 0 { 1 } else { 3 };
+        let dofs = [
+            self.rail_dof(e, r, kd),
+            self.rail_dof(e, r, kr),
+            self.rail_dof(e + 1, r, kd),
+            self.rail_dof(e + 1, r, kr),
+        ];
+        if dofs.iter().all(|d| d.is_none()) {
+            return None;
+        }
+        let mut out = [0.0; 2];
+        for (end, row) in [(0usize, 1usize), (1, 3)] {
             let mut f = 0.0;
             for c in 0..4 {
                 f += k[row][c] * at(u, dofs[c]);
@@ -257,11 +293,243 @@ impl TrackModel {
                     f -= beam.shape_w(l.point.xi)[row] * p;
                 }
             }
-            let moment = if end == 0 { -f } else { f };
-            if best.is_none_or(|b| moment.abs() > b.abs()) {
-                best = Some(moment);
-            }
+            out[end] = if end == 0 { -f } else { f };
         }
-        best.unwrap_or(0.0)
+        Some(out)
+    }
+
+    /// The bending moment at `ξ` inside element `e` of rail `r` whose end
+    /// moments are `ends`: by the element's equilibrium, the straight line
+    /// between the end moments less the simply supported element's moment
+    /// under its loads: `M(ξ) = M(0)(1 − ξ) + M(L) ξ − Σ p_k L G(ξ, ξ_k)`,
+    /// `G(ξ, a) = ξ (1 − a)` for `ξ ≤ a`, `a (1 − ξ)` beyond (a force along
+    /// `+w` or `+v` sags the element), and `− q L² ξ (1 − ξ) / 2` of the
+    /// self-weight `q` when `gravity`. The element's own inertia is left
+    /// out (its distributed moment is below 1 N·m on a rail element of
+    /// 10 cm at 100 m/s²).
+    #[allow(clippy::too_many_arguments)]
+    fn moment_inside(
+        &self,
+        e: usize,
+        xi: f64,
+        r: Rail,
+        vertical: bool,
+        ends: [f64; 2],
+        gravity: bool,
+        loads: &[PointForce],
+    ) -> f64 {
+        let beam = if vertical {
+            &self.vertical_beam
+        } else {
+            &self.lateral_beam
+        };
+        let len = beam.length;
+        let mut m = ends[0] * (1.0 - xi) + ends[1] * xi;
+        for l in loads.iter().filter(|l| l.rail == r && l.point.element == e) {
+            let p = if vertical { l.vertical } else { l.lateral };
+            let a = l.point.xi;
+            let g = if xi <= a {
+                xi * (1.0 - a)
+            } else {
+                a * (1.0 - xi)
+            };
+            m -= p * len * g;
+        }
+        if vertical && gravity {
+            // The consistent end load of a uniform q is q L / 2.
+            let q = 2.0 * self.elements.gravity_load[0] / len;
+            m -= 0.5 * q * len * len * xi * (1.0 - xi);
+        }
+        m
+    }
+
+    /// The rail nodes within `zone` (m): the first and last, if any.
+    pub fn nodes_within(&self, zone: (f64, f64)) -> Option<(usize, usize)> {
+        let first = self.node_x.iter().position(|&x| x >= zone.0)?;
+        let last = self.node_x.iter().rposition(|&x| x <= zone.1)?;
+        (first <= last).then_some((first, last))
+    }
+
+    /// The bay at `x`: bay `i` runs from sleeper `i` to sleeper `i + 1`
+    /// (a point above sleeper `i` is in bay `i`; clamped to the section).
+    pub fn bay_at(&self, x: f64) -> usize {
+        let b = (x / self.spacing + 1e-9).floor().max(0.0) as usize;
+        b.min(self.n_sleepers().saturating_sub(2))
+    }
+
+    /// The sleeper nearest to `x`.
+    pub fn sleeper_nearest(&self, x: f64) -> usize {
+        let i = (x / self.spacing).round().max(0.0) as usize;
+        i.min(self.n_sleepers().saturating_sub(1))
+    }
+
+    /// The largest rail stresses of rail `r` along the rail nodes `nodes`
+    /// (first and last, from [`Self::nodes_within`]) and under the point
+    /// forces `loads` on it within `zone`: `[foot, foot edge]` as
+    /// [`Self::foot_stress`] and [`Self::foot_edge_stress`] take them at a
+    /// node, each when asked for (`which`). At a node the moment is the
+    /// larger side's as there; under a force inside an element it follows
+    /// from the element's equilibrium (module docs), the peak a node between
+    /// two sleepers misses by up to `V·L/2`. Allocates nothing.
+    #[allow(clippy::too_many_arguments)]
+    pub fn rail_stress_peaks(
+        &self,
+        r: Rail,
+        nodes: (usize, usize),
+        zone: (f64, f64),
+        u: &[f64],
+        acc: Option<&[f64]>,
+        loads: &[PointForce],
+        which: [bool; 2],
+    ) -> [Option<StressPeak>; 2] {
+        let rail = &self.params.rail;
+        let mut out = [None; 2];
+        for (k, vertical) in [(0usize, true), (1, false)] {
+            if !which[k] {
+                continue;
+            }
+            let stress = |m: f64| {
+                if vertical {
+                    -m / rail.foot_section_modulus.0
+                } else {
+                    m.abs() / rail.foot_edge_section_modulus.0
+                }
+            };
+            let mut best: Option<StressPeak> = None;
+            let mut offer = |value: f64, x: f64| {
+                if best.is_none_or(|b| value > b.value) {
+                    best = Some(StressPeak { value, x });
+                }
+            };
+            let gravity = vertical;
+            let moments =
+                |e: usize| self.element_end_moments(e, r, vertical, u, acc, gravity, loads);
+            let in_element = |e: usize, ends: [f64; 2], offer: &mut dyn FnMut(f64, f64)| {
+                for l in loads.iter().filter(|l| l.rail == r && l.point.element == e) {
+                    let x = self.node_x[e] + l.point.xi * (self.node_x[e + 1] - self.node_x[e]);
+                    if x >= zone.0 && x <= zone.1 {
+                        let m =
+                            self.moment_inside(e, l.point.xi, r, vertical, ends, gravity, loads);
+                        offer(stress(m), x);
+                    }
+                }
+            };
+            let mut left = nodes.0.checked_sub(1).and_then(moments);
+            if let Some(ends) = left {
+                in_element(nodes.0 - 1, ends, &mut offer);
+            }
+            for node in nodes.0..=nodes.1 {
+                let right = moments(node);
+                if let Some(m) = larger_side(left.map(|m| m[1]), right.map(|m| m[0])) {
+                    offer(stress(m), self.node_x[node]);
+                }
+                if let Some(ends) = right {
+                    in_element(node, ends, &mut offer);
+                }
+                left = right;
+            }
+            out[k] = best;
+        }
+        out
+    }
+}
+
+/// The moment of the side with the larger magnitude (the left one on a
+/// tie), if any.
+fn larger_side(left: Option<f64>, right: Option<f64>) -> Option<f64> {
+    match (left, right) {
+        (Some(a), Some(b)) if b.abs() > a.abs() => Some(b),
+        (Some(a), _) => Some(a),
+        (None, b) => b,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::track::model::{Subsystem, TrackOptions};
+    use crate::track::params::TrackParams;
+    use crate::track::statics::StaticLoad;
+
+    fn model() -> TrackModel {
+        let b = crate::embedded::built_in(crate::embedded::Kind::Track, "ballasted-60e1").unwrap();
+        let p = TrackParams::from_yaml(b.text, b.path).unwrap();
+        let mut o = TrackOptions::defaults(&p);
+        o.subsystem = Subsystem::Full;
+        TrackModel::new(&p, &o).unwrap()
+    }
+
+    #[test]
+    fn the_peak_under_a_force_inside_an_element_is_the_moment_line_extended_from_both_sides() {
+        // A vertical and a lateral force at ξ = 0.3 of an element in mid-bay:
+        // the moment is linear in the unloaded elements on either side, so
+        // extended to the force from the left and from the right it gives the
+        // moment under the force; the peak along the rail is there, above
+        // the larger of the two nodes of its element.
+        let m = model();
+        let j = m.sleeper_node[25] + 2;
+        let len = m.node_x[j + 1] - m.node_x[j];
+        let x = m.node_x[j] + 0.3 * len;
+        let loads = [StaticLoad {
+            rail: Rail::Left,
+            x,
+            vertical: 107.5e3,
+            lateral: 40e3,
+        }];
+        let st = m.solve_static(&loads, true).unwrap();
+        let forces = [PointForce {
+            rail: Rail::Left,
+            point: m.rail_point(Rail::Left, x).unwrap(),
+            vertical: 107.5e3,
+            lateral: 40e3,
+        }];
+        let peaks = m.rail_stress_peaks(
+            Rail::Left,
+            (j - 1, j + 2),
+            (0.0, 40.0),
+            &st.u,
+            None,
+            &forces,
+            [true, true],
+        );
+        let rail = &m.params.rail;
+        for (k, vertical) in [(0, true), (1, false)] {
+            let node = |n: usize| {
+                let f = &st.nodes[n];
+                if vertical {
+                    f.moment_vertical[0]
+                } else {
+                    f.moment_lateral[0]
+                }
+            };
+            let from_left = node(j) + (node(j) - node(j - 1)) * 0.3;
+            let from_right = node(j + 1) + (node(j + 1) - node(j + 2)) * 0.7;
+            let scale = from_left.abs();
+            assert!(
+                (from_left - from_right).abs() < 1e-3 * scale,
+                "{from_left} vs {from_right}"
+            );
+            let expected = if vertical {
+                -from_left / rail.foot_section_modulus.0
+            } else {
+                from_left.abs() / rail.foot_edge_section_modulus.0
+            };
+            let p = peaks[k].unwrap();
+            assert!(
+                (p.value / expected - 1.0).abs() < 1e-3,
+                "vertical {vertical}: {} vs {expected}",
+                p.value
+            );
+            assert!((p.x - x).abs() < 1e-12);
+            let at_nodes = if vertical {
+                st.nodes[j].foot_stress[0].max(st.nodes[j + 1].foot_stress[0])
+            } else {
+                st.nodes[j].foot_edge_stress[0].max(st.nodes[j + 1].foot_edge_stress[0])
+            };
+            assert!(p.value > at_nodes * 1.01, "{} vs {at_nodes}", p.value);
+        }
+        assert_eq!(m.bay_at(x), 25);
+        assert_eq!(m.bay_at(m.node_x[m.sleeper_node[25]]), 25);
+        assert_eq!(m.sleeper_nearest(x), 25);
     }
 }

@@ -371,6 +371,11 @@ fn summary_expected(full: bool) -> BTreeSet<String> {
             }
         }
     }
+    // The rail stresses are maxima along the whole rail: their bay.
+    v.insert("max.rail_foot_stress_mpa.bay".into());
+    if full {
+        v.insert("max.rail_lateral_stress_mpa.bay".into());
+    }
     v
 }
 

@@ -613,3 +613,119 @@ fn the_step_control_of_the_canonical_vertical_case_is_pinned() {
         s.newton_iterations
     );
 }
+
+/// The envelope over the load positions `positions` (m) of the static foot
+/// stress of the left rail under [`WHEEL_LOAD`] per rail, at every rail node
+/// (Pa), from [`TrackModel::solve_static`].
+fn static_foot_stress_envelope(m: &TrackModel, positions: &[f64]) -> Vec<f64> {
+    let mut envelope = vec![f64::NEG_INFINITY; m.node_x.len()];
+    for &a in positions {
+        let st = m.solve_static(&wheel_loads(a, WHEEL_LOAD), true).unwrap();
+        for (e, n) in envelope.iter_mut().zip(&st.nodes) {
+            *e = e.max(n.foot_stress[0]);
+        }
+    }
+    envelope
+}
+
+#[test]
+fn the_rail_foot_stress_is_the_maximum_along_the_whole_rail() {
+    // A force per rail creeping at 10 km/h from sleeper 23 to sleeper 26:
+    // the largest foot stress along the rail over the run is the largest of
+    // the envelope of the static solutions over the load positions (every
+    // rail node passed), within 1 %, on sound track (mid-bay, where the
+    // value above a sleeper is a local minimum) and over a 7 mm void at
+    // sleeper 25; above each sleeper the per-sleeper maximum is the
+    // envelope there. Sampling above the sleepers only gives the sound
+    // track 46.5 MPa instead of 58.
+    let p = seed_track();
+    let (x0, x1) = (23.0 * 0.65, 26.0 * 0.65);
+    let input = moving_forces(WHEEL_LOAD);
+    for (gaps, label) in [(vec![], "sound"), (vec![(25, VOID_GAP)], "7 mm void")] {
+        let m = vertical_model(&p, &gaps);
+        assert!((m.spacing - 0.65).abs() < 1e-12);
+        let mut s = spec(10.0 / 3.6, x0, x1, 2);
+        s.0.dt = 2e-4;
+        s.0.output_every = 100;
+        let r = run(TrackRef::Flexible(&m), &input, s).unwrap();
+        let positions: Vec<f64> = m
+            .node_x
+            .iter()
+            .copied()
+            .filter(|&x| x >= x0 - 1e-9 && x <= x1 + 1e-9)
+            .collect();
+        let envelope = static_foot_stress_envelope(&m, &positions);
+        let zone: Vec<usize> = (0..m.node_x.len())
+            .filter(|&j| m.node_x[j] >= 3.0 && m.node_x[j] <= 29.0)
+            .collect();
+        let (j_max, peak) = zone
+            .iter()
+            .map(|&j| (j, envelope[j]))
+            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        let e = &r.maxima[Quantity::RailFootStress];
+        assert!(
+            (e.value / peak - 1.0).abs() < 0.01,
+            "{label}: {:.2} MPa at x = {:.3} m along the rail, static envelope {:.2} MPa at x = {:.3} m",
+            e.value * 1e-6,
+            e.x,
+            peak * 1e-6,
+            m.node_x[j_max]
+        );
+        // Where the envelope peaks too (any mid-bay on sound track).
+        let le = m.node_x[1] - m.node_x[0];
+        let near = ((e.x - m.node_x[0]) / le).round() as usize;
+        assert!(
+            envelope[near] > 0.99 * peak,
+            "{label}: at x = {} m, the envelope there {:.2} MPa",
+            e.x,
+            envelope[near] * 1e-6
+        );
+        assert_eq!(e.bay, Some(m.bay_at(e.x)));
+        for rail in Rail::BOTH {
+            let on = r.maxima.on_rail(Quantity::RailFootStress, rail).unwrap();
+            assert!((on.value / e.value - 1.0).abs() < 1e-6, "{label}: {rail:?}");
+        }
+        // Above each sleeper passed: the envelope at its node.
+        for sm in r.sleepers.iter().filter(|s| (23..=26).contains(&s.index)) {
+            let at_node = envelope[m.sleeper_node[sm.index]];
+            let v = sm[Quantity::RailFootStress][0];
+            assert!(
+                (v / at_node - 1.0).abs() < 0.01,
+                "{label} sleeper {}: {:.2} vs static {:.2} MPa",
+                sm.index,
+                v * 1e-6,
+                at_node * 1e-6
+            );
+        }
+        // The magnitudes of the issue (single 107.5 kN wheel, 60 kN/mm).
+        let over_sleeper = envelope[m.sleeper_node[24]];
+        let expected = if gaps.is_empty() {
+            assert!(
+                (over_sleeper * 1e-6 / 46.5 - 1.0).abs() < 0.03,
+                "over a sleeper {over_sleeper}"
+            );
+            58.0e6
+        } else {
+            84.0e6
+        };
+        assert!(
+            (peak / expected - 1.0).abs() < 0.03,
+            "{label}: static peak {:.2} MPa",
+            peak * 1e-6
+        );
+        let sleepers_only = r
+            .sleepers
+            .iter()
+            .map(|s| s[Quantity::RailFootStress][0])
+            .fold(f64::NEG_INFINITY, f64::max);
+        eprintln!(
+            "{label}: along the rail {:.2} MPa at x = {:.3} m (bay {:?}), static envelope {:.2} MPa; above the sleepers {:.2} MPa (static over sleeper 24: {:.2})",
+            e.value * 1e-6,
+            e.x,
+            e.bay,
+            peak * 1e-6,
+            sleepers_only * 1e-6,
+            over_sleeper * 1e-6
+        );
+    }
+}

@@ -266,7 +266,7 @@ impl StudyFile {
             }
             check_name(&l.name, "layout", "it names the layout's figures")
                 .map_err(|m| err(&format!("{at}.name"), m))?;
-            if l.name.is_empty() || l.name == NOMINAL_LAYOUT {
+            if l.name == NOMINAL_LAYOUT {
                 return Err(err(
                     &format!("{at}.name"),
                     format!(

@@ -128,21 +128,9 @@ fn track_options(
 ) -> Result<TrackOptions, CaseError> {
     let mut o = TrackOptions::defaults(params);
     o.subsystem = subsystem;
-    // The static continuation of the rails beyond the section's ends is
-    // vertical: the vertical method's default; the full method keeps the
-    // seed's pinned ends.
-    o.ends = match (subsystem, case.rail_ends) {
-        (Subsystem::Vertical, ends) => ends.unwrap_or(RailEnds::Elastic),
-        (_, None | Some(RailEnds::Pinned)) => RailEnds::Pinned,
-        (_, Some(RailEnds::Elastic)) => {
-            return Err(ConfigError::new(
-                case.origin(),
-                "rail_ends",
-                "elastic rail ends need the vertical mode (mode: vertical); the full mode runs on pinned ends (rail_ends: pinned)",
-            )
-            .into());
-        }
-    };
+    // The rails end on the static continuation of the track unless the
+    // case asks for the seed's pinned ends.
+    o.ends = case.rail_ends.unwrap_or(RailEnds::Elastic);
     if let Some(n) = case.sleepers {
         o.sleepers = n;
     }

@@ -26,7 +26,7 @@
 //! dt: 1e-4 s
 //! contact: hertz                   # or linear (the seed's simplified linear contact)
 //! track_model: flexible            # or moving (the seed's standard moving track)
-//! rail_ends: elastic               # or pinned (the seed's section 5; full mode: pinned only); see track::continuation
+//! rail_ends: elastic               # or pinned (the seed's section 5); see track::continuation
 //! irregularity: rail-top.csv       # optional: position_m and vertical_mm (or left_mm, right_mm)
 //! outputs: {interval: 0.5 ms, histories: true}
 //! ```
@@ -34,11 +34,12 @@
 //! Relative paths inside a case file are relative to its folder.
 //!
 //! Geometry of a run: sleeper 0 at x = 0; the leading wheel starts 1 m
-//! before the flexible rail (in static equilibrium: in vertical mode on the
-//! static continuation of the track beyond the section's ends,
-//! `rail_ends: elastic`, [`crate::track::continuation`]; in full mode on
-//! rigid track, `lead_in` before it, the rails pinned at the section's
-//! ends as in the seed) and the run ends when the last wheel reaches
+//! before the flexible rail (in static equilibrium on the static
+//! continuation of the track beyond the section's ends, `rail_ends:
+//! elastic`, [`crate::track::continuation`]; in full mode `lead_in` before
+//! it, beyond the continuation's reach; with `rail_ends: pinned` on rigid
+//! track, the rails pinned at the section's ends as in the seed) and the
+//! run ends when the last wheel reaches
 //! the end of the flexible rail. Maxima are taken over the monitored zone:
 //! the flexible rail less the end length `1.25·π·L` of seed section 5 at
 //! each end (in full mode plus the longest wheelset spacing; sleepers in

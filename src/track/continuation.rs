@@ -62,8 +62,17 @@
 //!
 //! The continuation is static (massless, undamped), in the vertical plane
 //! only: the rails stay pinned laterally and in roll at the section's ends,
-//! and the full method (which needs the rails' lateral and roll motion
-//! beyond the section too) keeps the seed's pinned ends.
+//! and beyond them the full method's wheels run on rails that are rigid
+//! laterally and in roll (a wheel's lateral force there is taken by the
+//! rigid rail, as with pinned ends). The full method uses the vertical
+//! continuation as the vertical method does, with the vehicle's vertical
+//! datum at the far track's static depth under it (`q = 0` is the vehicle
+//! at rest on the track it starts on). Measured in full mode (class 91 on
+//! the 1200 m curve with 150 mm cant at 201 km/h, 100 kN/mm): the largest
+//! wheel force anywhere falls from 3.0 times the zone's (476 kN at the
+//! exit, pinned) to 1.10 times, the largest lateral wheel force from 106
+//! to 43 kN (zone 34.5 kN), and the peak pad and ballast forces change by
+//! at most 0.2 % from one sleeper to the next in the zone.
 //! Measured on sound track (class 91, 100 kN/mm, 201 km/h, the seed-tangent
 //! case with the largest transient; `tests/it/transitions.rs`): the largest
 //! change of a sleeper's peak pad or ballast force from one sleeper to the
@@ -179,8 +188,8 @@ impl Winkler {
 pub enum RailEnds {
     /// On the static stiffness of the continuing track (a semi-infinite rail
     /// on the supports' foundation modulus, [the module docs](self)), so
-    /// that a wheel crosses the section's end without a step (the vertical
-    /// method; the default of a vertical case).
+    /// that a wheel crosses the section's end without a step (the default
+    /// of a case, in both modes).
     Elastic,
     /// Pinned (`w = 0`; the seed's section 5).
     Pinned,

@@ -400,3 +400,38 @@ fn the_derailment_quotient_is_the_en14363_two_metre_sliding_mean() {
     assert!((1000.0..5000.0).contains(&p0.value), "p0 {} MPa", p0.value);
     assert_eq!(p0.rail, "high");
 }
+
+/// The full method's maxima converge as the time step is halved (the
+/// seed's 800 m curve at 100 mph on 60 kN/mm): every maximum within 1 %
+/// between 0.1 and 0.05 ms (0.24 % measured). Until the rail's velocity
+/// under a wheel was taken as the rate of the same displacement at both
+/// ends of a step (its local compliance under the wheel's load included,
+/// `newton::fixed`), the compliant part entered the creepages as a
+/// velocity of `2 c Q / dt`, and the lateral wheel and pad forces moved by
+/// 6–7 % and the wheel force by 9 % when the step was halved.
+#[test]
+fn full_mode_maxima_converge_under_time_step_refinement() {
+    let run = |dt: &str| {
+        let text = format!(
+            "vehicle: class91\nspeed: 100 mph\nradius: 800 m\ncant: 150 mm\nballast_stiffness: 60 kN/mm\ndt: {dt}\noutputs: {{histories: false}}\n"
+        );
+        run_case(&CaseFile::from_yaml(&text, "t").unwrap(), None).unwrap()
+    };
+    let (coarse, fine) = (run("1e-4 s"), run("5e-5 s"));
+    let mut worst = (0.0f64, "");
+    for q in Quantity::ALL {
+        let (Some(a), Some(b)) = (coarse.result.maxima.get(q), fine.result.maxima.get(q)) else {
+            continue;
+        };
+        let d = (b.value / a.value - 1.0).abs();
+        if d > worst.0 {
+            worst = (d, q.key());
+        }
+    }
+    println!(
+        "largest change of a maximum halving dt: {:.3} % ({})",
+        100.0 * worst.0,
+        worst.1
+    );
+    assert!(worst.0 < 0.01, "{worst:?}");
+}

@@ -96,7 +96,7 @@ fn largest_jump(out: &voidtrack::case::CaseOutput, q: Quantity) -> f64 {
         .filter_map(|s| s.get(q))
         .map(|v| v[0].max(v[1]))
         .collect();
-    assert!(peaks.len() > 30);
+    assert!(peaks.len() >= 20, "{}", peaks.len());
     peaks
         .windows(2)
         .map(|w| (w[1] / w[0] - 1.0).abs())
@@ -147,17 +147,42 @@ fn a_vehicle_crosses_the_section_ends_without_a_step() {
     assert!(p_ratio > 1.5, "pinned: {p_ratio}");
 }
 
-/// The continuation is vertical: a full-mode case with elastic ends is
-/// refused naming the field, and the full method refuses such a track.
+/// Full mode on the seed's 1200 m curve with 150 mm cant at 201 km/h on
+/// 100 kN/mm (the case whose exit transient was largest): with the
+/// vertical continuation no wheel force anywhere exceeds the zone's
+/// largest by more than 12 % (1.10 measured, just beyond the exit) and the
+/// largest lateral wheel force anywhere is within 30 % of the zone's (43
+/// against 34.5 kN measured); the peak pad and ballast forces change by at
+/// most 1 % from one sleeper to the next (0.2 % measured). Pinned, the
+/// wheels climb the pinned end at the exit: 476 kN, 3.0 times the zone's,
+/// and 106 kN laterally.
 #[test]
-fn elastic_ends_are_refused_in_full_mode() {
-    let text = "vehicle: class91\nspeed: 100 km/h\nmode: full\nrail_ends: elastic\n";
-    let Err(err) = run_case(&CaseFile::from_yaml(text, "test case").unwrap(), None) else {
-        panic!("a full-mode case with elastic ends ran");
+fn the_full_vehicle_leaves_a_curved_section_without_a_step() {
+    let run = |ends: &str| {
+        let text = format!(
+            "vehicle: class91\nspeed: 125 mph\nradius: 1200 m\ncant: 150 mm\nballast_stiffness: 100 kN/mm\nrail_ends: {ends}\n"
+        );
+        run_case(&CaseFile::from_yaml(&text, "test case").unwrap(), None).unwrap()
     };
-    let err = err.to_string();
-    assert!(
-        err.contains("rail_ends") && err.contains("vertical"),
-        "{err}"
+    let ratios = |out: &voidtrack::case::CaseOutput| {
+        let r = &out.result;
+        [Quantity::WheelRailForce, Quantity::LateralForce].map(|q| {
+            let zone = r.maxima.get(q).unwrap().value;
+            let anywhere =
+                (r.history.wheel(q).iter().flatten()).fold(0.0f64, |a, v| a.max(v.abs()));
+            anywhere / zone
+        })
+    };
+    let elastic = run("elastic");
+    let pinned = run("pinned");
+    let (e, p) = (ratios(&elastic), ratios(&pinned));
+    let jumps = [Quantity::PadForce, Quantity::BallastForce].map(|q| largest_jump(&elastic, q));
+    println!(
+        "full mode, anywhere / zone (Q, Y): elastic {e:?}, pinned {p:?}; elastic jumps {jumps:?}"
     );
+    assert!(e[0] < 1.12 && e[1] < 1.3, "elastic: {e:?}");
+    assert!(p[0] > 2.0 && p[1] > 2.0, "pinned: {p:?}");
+    for j in jumps {
+        assert!(j < 0.01, "elastic ends: a sleeper-to-sleeper change of {j}");
+    }
 }

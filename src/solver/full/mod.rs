@@ -142,28 +142,59 @@ pub struct FullMethod<'a> {
     stats: Stats,
     /// Per wheel: (wheelset, rail).
     wheels: Vec<(usize, Rail)>,
+    /// Per wheel: its vertical and lateral load on its rail channels in
+    /// the last step, N (0 on the rigid track).
+    rail_loads: Vec<[f64; 2]>,
+    /// Per wheel: its static load, N.
+    static_q: Vec<f64>,
+    /// Per wheel: beyond the continuation's reach, the depth of the rail
+    /// under it but for its own force, m
+    /// ([`crate::track::TrackModel::off_section_levels`]; 0 when pinned).
+    off_level: Vec<f64>,
+    /// Per wheel: the depth of the rail under it far beyond the section at
+    /// the static loads, m (0 when pinned): the vertical datum of the
+    /// vehicle's coordinates, so that `q = 0` is the vehicle at rest on the
+    /// track it starts on.
+    datum: Vec<f64>,
     /// The wheels after the last step, as the recorder reads them.
     samples: Vec<WheelSample>,
 }
 
-/// The full method runs on the seed's pinned rail ends: the static
-/// continuation beyond the section ([`crate::track::continuation`]) is
-/// vertical only.
-fn pinned_ends(track: TrackRef<'_>) -> Result<(), SolverError> {
-    match track {
-        TrackRef::Flexible(m) if m.options.ends != crate::track::RailEnds::Pinned => {
-            Err(SolverError::Setup(
-                "the full method runs on pinned rail ends (the static continuation beyond the section is vertical only)".into(),
-            ))
-        }
-        _ => Ok(()),
-    }
+/// Per wheel (`wheels` as (wheelset, rail), `static_q` their static
+/// loads): the depth of the rail beyond the continuation's reach but for
+/// the wheel's own force, and the whole static depth there (that plus the
+/// far compliance times the wheel's static load); zeros on pinned ends and
+/// the moving track.
+fn far_datum(
+    track: TrackRef<'_>,
+    vehicle: &VehicleModel,
+    wheels: &[(usize, Rail)],
+    static_q: &[f64],
+) -> (Vec<f64>, Vec<f64>) {
+    let TrackRef::Flexible(m) = track else {
+        return (vec![0.0; wheels.len()], vec![0.0; wheels.len()]);
+    };
+    let loaded: Vec<(f64, Rail, f64)> = (wheels.iter().zip(static_q))
+        .map(|(&(w, rail), &q)| (vehicle.wheelsets[w].x, rail, q))
+        .collect();
+    let off = m.off_section_levels(&loaded);
+    let g0 = m.far_compliance().unwrap_or(0.0);
+    let datum = off.iter().zip(static_q).map(|(l, q)| l + g0 * q).collect();
+    (off, datum)
+}
+
+/// Whether a wheel loads the track's DOFs (on the section or on the
+/// continuation within its reach of an end).
+fn on_track_dofs(wheels: &[WheelAt], chs: &[Channel]) -> bool {
+    (wheels.iter()).any(|w| w.channel.is_some_and(|ch| chs[ch].len > 0))
 }
 
 impl<'a> FullMethod<'a> {
     /// Sets up the run: the vehicle starts at rest-attitude (`q = 0`, its
-    /// static equilibrium on level straight track) on the rigid track before
-    /// the flexible section, the track in its static state under gravity;
+    /// static equilibrium on level straight track) on the track before the
+    /// flexible section (rigid with pinned ends; on the far continuation's
+    /// static depth and compliance with elastic ones), the track in its
+    /// static state under gravity;
     /// on a curve the vehicle then settles into its curving state
     /// (`FullMethod::settle`).
     pub fn new(
@@ -173,7 +204,6 @@ impl<'a> FullMethod<'a> {
         spec: RunSpec,
         options: FullOptions,
     ) -> Result<Self, SolverError> {
-        pinned_ends(track)?;
         spec.check()?;
         if spec.speed <= 0.0 {
             return Err(SolverError::Setup(format!(
@@ -264,6 +294,10 @@ impl<'a> FullMethod<'a> {
             }
         }
         let n_wheels = wheels.len();
+        let static_q: Vec<f64> = (wheels.iter())
+            .map(|&(w, rail)| vehicle.wheelsets[w].static_loads[rail.index()])
+            .collect();
+        let (off_level, datum) = far_datum(track, vehicle, &wheels, &static_q);
         let samples = wheels
             .iter()
             .map(|&(w, rail)| WheelSample {
@@ -303,6 +337,10 @@ impl<'a> FullMethod<'a> {
                 vehicle_dofs: nv,
                 ..Default::default()
             },
+            rail_loads: vec![[0.0; 2]; n_wheels],
+            static_q,
+            off_level,
+            datum,
             wheels,
             samples,
             spec,
@@ -313,7 +351,7 @@ impl<'a> FullMethod<'a> {
     }
 
     /// Brings the vehicle to its quasi-static curving equilibrium on the
-    /// rigid track it starts on (creep forces at the running speed, flange
+    /// track it starts on (creep forces at the running speed, flange
     /// contacts, the suspension over the curve's offsets, the uncompensated
     /// acceleration), by pseudo-transient continuation: the equations of
     /// motion at the start position, with a 2 ms step and extra
@@ -331,9 +369,9 @@ impl<'a> FullMethod<'a> {
         let mut chs = Vec::new();
         let mut wheels = self.locate(xv, &mut chs);
         match self.track {
-            TrackRef::Flexible(_) if wheels.iter().any(|w| w.channel.is_some()) => {
+            TrackRef::Flexible(_) if on_track_dofs(&wheels, &chs) => {
                 return Err(SolverError::Setup(
-                    "a curving run must start with the whole vehicle on the rigid track before the flexible section".into(),
+                    "a curving run must start with the whole vehicle before the flexible section and beyond the reach of its static continuation (a longer lead_in)".into(),
                 ));
             }
             TrackRef::Moving(_) => {
@@ -379,7 +417,10 @@ impl<'a> FullMethod<'a> {
             );
             self.cols = Some(cols);
             let q1 = match out {
-                Ok((_, q, _)) => q,
+                Ok((y, q, _)) => {
+                    self.keep_rail_loads(&wheels, &y);
+                    q
+                }
                 Err(e) => {
                     result = Err(SolverError::Setup(format!(
                         "settling into the quasi-static curving state ({:.0} % of the curve, whose cant deficiency is {:.0} mm at this speed): {e}",
@@ -418,10 +459,18 @@ impl<'a> FullMethod<'a> {
         out
     }
 
+    /// Keeps each wheel's vertical and lateral channel loads `y` of the
+    /// step just taken (for the next step's start, `newton::fixed`).
+    fn keep_rail_loads(&mut self, wheels: &[WheelAt], y: &[f64]) {
+        for (load, wa) in self.rail_loads.iter_mut().zip(wheels) {
+            *load = wa.channel.map_or([0.0; 2], |ch| [y[ch], y[ch + 1]]);
+        }
+    }
+
     /// Locates the wheels at reference position `xv`; their channels first in `chs`.
     fn locate(&self, xv: f64, chs: &mut Vec<Channel>) -> Vec<WheelAt> {
         let mut out = Vec::with_capacity(self.wheels.len());
-        for &(w, rail) in &self.wheels {
+        for (c, &(w, rail)) in self.wheels.iter().enumerate() {
             let s = xv + self.vehicle.wheelsets[w].x;
             let irr_z = self
                 .spec
@@ -433,9 +482,18 @@ impl<'a> FullMethod<'a> {
                 .lateral_irregularity
                 .as_ref()
                 .map_or((0.0, 0.0), |i| i.at(rail, s));
+            let mut irr_z = irr_z;
+            irr_z.0 -= self.datum[c];
             let (channel, point) = match self.track {
                 TrackRef::Flexible(m) => {
                     let (x0, x1) = m.rail_range();
+                    let off = |chs: &mut Vec<Channel>, vertical: Channel| {
+                        // The continuation is vertical: laterally and in
+                        // roll the rail beyond the section is rigid.
+                        let first = chs.len();
+                        chs.extend([vertical, Channel::default(), Channel::default()]);
+                        (Some(first), None)
+                    };
                     if s > x0 && s < x1 {
                         let pt = m.rail_point(rail, s).expect("inside");
                         let first = chs.len();
@@ -451,7 +509,27 @@ impl<'a> FullMethod<'a> {
                         ));
                         chs.push(Channel::from_dofs(&pt.roll_dofs, &pt.roll_shape, 0.0));
                         (Some(first), Some(pt))
+                    } else if let Some(ep) = m.end_point(rail, s) {
+                        // On the continuation (as the vertical method):
+                        // the end's motion carried out, the clamped
+                        // beam's compliance, its deflection under its
+                        // weight and the other wheels beyond the end.
+                        let others = (self.wheels.iter().zip(&self.static_q).enumerate())
+                            .filter(|&(j, ((_, r), _))| j != c && *r == rail)
+                            .map(|(_, (&(w2, _), &q))| (xv + self.vehicle.wheelsets[w2].x, q));
+                        irr_z.0 += m.end_level(&ep, others);
+                        off(chs, Channel::from_end_point(&ep))
+                    } else if let Some(g0) = m.far_compliance() {
+                        // Beyond the reach: the infinite track's static
+                        // depth and compliance.
+                        irr_z.0 += self.off_level[c];
+                        let far = Channel {
+                            compliance: g0,
+                            ..Default::default()
+                        };
+                        off(chs, far)
                     } else {
+                        // Pinned ends: rigid track at the undeflected level.
                         (None, None)
                     }
                 }
@@ -493,7 +571,7 @@ impl Method for FullMethod<'_> {
         let xv = self.spec.position(t1);
         let mut chs = Vec::with_capacity(32);
         let wheels = self.locate(xv, &mut chs);
-        let any_on = wheels.iter().any(|w| w.channel.is_some());
+        let any_on = on_track_dofs(&wheels, &chs);
         if any_on && !self.track_active {
             self.track_active = true;
         }
@@ -533,6 +611,7 @@ impl Method for FullMethod<'_> {
                 return Err(e);
             }
         };
+        self.keep_rail_loads(&wheels, &y);
         if self.track_active {
             cols.add_responses(&chs, &y, &mut u_star);
             self.state.update(&c, u_star);

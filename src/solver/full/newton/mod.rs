@@ -181,7 +181,7 @@ impl FullMethod<'_> {
             gap0: m - n_gc,
             nn: 3 * 2 * wheels.len(),
         };
-        let fixed = self.fixed(chs, u_star, xv, &coef);
+        let fixed = self.fixed(chs, wheels, u_star, xv, &coef);
         let (nn, nv) = (cp.nn, self.vehicle.n_dof());
         let p = nn + n_gc;
         let mut patches = self.patches.clone();
@@ -282,14 +282,34 @@ impl FullMethod<'_> {
         unreachable!("the loop returns")
     }
 
-    /// What the step's iteration holds fixed.
-    fn fixed(&self, chs: &[Channel], u_star: &[f64], xv: f64, coef: &Coefficients) -> Fixed {
+    /// What the step's iteration holds fixed. A wheel channel's
+    /// displacement at the start of the step includes its compliance's
+    /// share under the wheel's load of the last step (the rail's local
+    /// bending between nodes, the continuation's compliance beyond an
+    /// end), as the iterate's does ([`Self::kinematics`]): the rail's
+    /// velocity under the wheel is then the rate of the same quantity,
+    /// not the compliant displacement divided by the step.
+    fn fixed(
+        &self,
+        chs: &[Channel],
+        wheels: &[WheelAt],
+        u_star: &[f64],
+        xv: f64,
+        coef: &Coefficients,
+    ) -> Fixed {
         let s = &self.state;
         let z_star: Vec<f64> = chs.iter().map(|ch| ch.value(u_star)).collect();
-        let z_prev: Vec<(f64, f64, f64)> = chs
+        let mut z_prev: Vec<(f64, f64, f64)> = chs
             .iter()
             .map(|ch| (ch.value(&s.u), ch.value(&s.v), ch.value(&s.a)))
             .collect();
+        for (wa, load) in wheels.iter().zip(&self.rail_loads) {
+            if let Some(ch) = wa.channel {
+                for a in 0..2 {
+                    z_prev[ch + a].0 += chs[ch + a].compliance * load[a];
+                }
+            }
+        }
         let (qc, qcd, f_frame) =
             super::frame::frame_terms(&self.options.geometry, self.vehicle, self.spec.speed, xv);
         let r_v = self.veh.rhs(coef, &self.vehicle.mass, &self.c_eff);

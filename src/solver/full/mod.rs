@@ -183,6 +183,39 @@ fn far_datum(
     (off, datum)
 }
 
+/// Per wheel (wheelset by wheelset, left then right): the vertical
+/// reference of the centred wheel pressed by its static load (nominal
+/// approach), its static normal force per slot (tread, flange) and
+/// (wheelset, rail).
+#[allow(clippy::type_complexity)]
+fn wheel_references(
+    vehicle: &VehicleModel,
+    contact: &ContactModels,
+) -> Result<(Vec<f64>, Vec<[f64; 2]>, Vec<(usize, Rail)>), SolverError> {
+    let mut v_ref = Vec::new();
+    let mut n_force = Vec::new();
+    let mut wheels = Vec::new();
+    for (w, ws) in vehicle.wheelsets.iter().enumerate() {
+        for rail in Rail::BOTH {
+            let (st, c) = contact.tables[w]
+                .query(rail, &WheelsetPose::default(), &RailPose::default())
+                .map_err(|e| {
+                    SolverError::Setup(format!("contact table at the centred wheelset: {e}"))
+                })?;
+            let cand = c.tread.ok_or_else(|| {
+                SolverError::Setup("no tread contact for the centred wheelset".into())
+            })?;
+            let q0 = ws.static_loads[rail.index()];
+            let n0 = q0 / cand.contact_angle.cos();
+            let delta0 = (n0 / cand.c_h).powf(2.0 / 3.0);
+            v_ref.push(delta0 / cand.contact_angle.cos() + cand.gap - st.vertical);
+            n_force.push([n0, 0.0]);
+            wheels.push((w, rail));
+        }
+    }
+    Ok((v_ref, n_force, wheels))
+}
+
 /// Whether a wheel loads the track's DOFs (on the section or on the
 /// continuation within its reach of an end).
 fn on_track_dofs(wheels: &[WheelAt], chs: &[Channel]) -> bool {
@@ -262,29 +295,7 @@ impl<'a> FullMethod<'a> {
         let c_eff = &vehicle.damping + vehicle.gyroscopic(spec.speed);
         let s_v = &vehicle.stiffness + &vehicle.mass * coef.a0 + &c_eff * coef.a1;
         let fast = s_v.clone().try_inverse();
-        // Wheel vertical references: the centred wheel pressed by its static load.
-        let mut v_ref = Vec::new();
-        let mut n_force = Vec::new();
-        let mut wheels = Vec::new();
-        for (w, ws) in vehicle.wheelsets.iter().enumerate() {
-            for rail in Rail::BOTH {
-                let (st, c) = contact.tables[w]
-                    .query(rail, &WheelsetPose::default(), &RailPose::default())
-                    .map_err(|e| {
-                        SolverError::Setup(format!("contact table at the centred wheelset: {e}"))
-                    })?;
-                let cand = c.tread.ok_or_else(|| {
-                    SolverError::Setup("no tread contact for the centred wheelset".into())
-                })?;
-                let q0 = ws.static_loads[rail.index()];
-                let n0 = q0 / cand.contact_angle.cos();
-                let delta0 = (n0 / cand.c_h).powf(2.0 / 3.0);
-                v_ref.push(delta0 / cand.contact_angle.cos() + cand.gap - st.vertical);
-                // Normal force per wheel: [tread, flange].
-                n_force.push([n0, 0.0]);
-                wheels.push((w, rail));
-            }
-        }
+        let (v_ref, n_force, wheels) = wheel_references(vehicle, contact)?;
         let mut q = DVector::zeros(nv);
         if options.initial_offset != 0.0 {
             for (k, kind) in vehicle.dof_kind.iter().enumerate() {

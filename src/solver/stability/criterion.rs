@@ -13,7 +13,11 @@
 //! 2005 edition and UIC 518 (2009) likewise; gensys.se's course page
 //! "Acceptance test according to UIC 518 and EN 14363" tabulates the same):
 //! 1. `f₀`, the frequency of the oscillation, from the signal itself: the
-//!    mean spacing of its upward zero crossings ([`dominant_frequency`]);
+//!    peak of its power spectrum between [`F_MIN`] and [`F_MAX`]
+//!    ([`dominant_frequency`]). The spectrum, not the spacing of zero
+//!    crossings: a ΣY that holds both the vehicle's slow return to the
+//!    centre (below 1 Hz) and a hunting cycle (5–10 Hz) crosses its mean at
+//!    neither frequency, and the band-pass would then miss the cycle;
 //! 2. a band-pass of `f₀ − 2 Hz` to `f₀ + 2 Hz`: a 2nd-order band-pass
 //!    centred on `f₀` with a 4 Hz bandwidth (`Q = f₀/4`), run forward and
 //!    then backward over the record so that the result has no phase lag
@@ -53,35 +57,72 @@ pub fn limit_rms(q0: f64) -> f64 {
     0.5 * (10e3 + 2.0 * q0 / 3.0)
 }
 
+/// Lowest instability frequency searched, Hz: the band `f₀ ± 2 Hz` must
+/// not reach 0 Hz (a band-pass there would keep the quasi-static ΣY of a
+/// curve), so the criterion is defined only above 2 Hz; a wheelset or
+/// bogie hunts above it at any speed it can be unstable at (kinematic
+/// wavelength 10–30 m at 30–150 m/s). An assumption of this program where
+/// the standard is silent.
+pub const F_MIN: f64 = 2.0;
+
+/// Highest instability frequency searched, Hz: above any hunting of a
+/// railway vehicle (a 10 m kinematic wavelength at 540 km/h is 15 Hz);
+/// higher components of ΣY are wheel and track vibration. An assumption
+/// of this program where the standard is silent.
+pub const F_MAX: f64 = 30.0;
+
+/// Resolution of the search for `f₀`, Hz (a fortieth of the 4 Hz band).
+const F_STEP: f64 = 0.1;
+
 /// The frequency (Hz) of the oscillation in `signal` (sampled every `dt`
-/// s) from its upward crossings of its mean: `(n − 1)/(t_n − t_1)` over
-/// the `n` crossings (each interpolated between samples). A crossing
-/// counts only once the signal has been below `mean − h` since the last
-/// one, `h` a fifth of its standard deviation (a hysteresis: noise on a
-/// slow oscillation does not count as crossings). `None` with fewer than
-/// two crossings.
+/// s): the peak of its periodogram `|Σ wₖ (xₖ − x̄) e^{−iωk dt}|²` (`w` a
+/// Hann window, which keeps the leakage of a strong slow component off
+/// the band searched) over a grid of [`F_STEP`] from [`F_MIN`] to
+/// [`F_MAX`] (or 0.45 of the sampling rate), refined by a parabola
+/// through the peak and its two neighbours. `None` when the signal is
+/// constant, shorter than one period of [`F_MIN`], or its spectrum peaks
+/// at an end of the range (a slow drift's leakage, no oscillation inside
+/// it; a drift whose leakage peaks inside gives a frequency there, and
+/// its small band-passed r.m.s. then passes the criterion).
 pub fn dominant_frequency(signal: &[f64], dt: f64) -> Option<f64> {
-    if signal.len() < 3 || dt <= 0.0 {
+    if dt <= 0.0 || (signal.len() as f64) * dt < 1.0 / F_MIN {
         return None;
     }
-    let n = signal.len() as f64;
-    let mean = signal.iter().sum::<f64>() / n;
-    let sd = (signal.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt();
-    let h = 0.2 * sd;
-    let mut armed = false;
-    let mut crossings = Vec::new();
-    for (k, w) in signal.windows(2).enumerate() {
-        let (a, b) = (w[0] - mean, w[1] - mean);
-        if a < -h {
-            armed = true;
+    let n = signal.len();
+    let mean = signal.iter().sum::<f64>() / n as f64;
+    let window = |k: usize| {
+        let s = (std::f64::consts::PI * k as f64 / (n - 1) as f64).sin();
+        s * s
+    };
+    let x: Vec<f64> = signal
+        .iter()
+        .enumerate()
+        .map(|(k, v)| window(k) * (v - mean))
+        .collect();
+    let top = F_MAX.min(0.45 / dt);
+    let power = |f: f64| {
+        // e^{−iωk dt} by rotation: one complex product per sample.
+        let (s, c) = (2.0 * std::f64::consts::PI * f * dt).sin_cos();
+        let (mut re, mut im, mut pr, mut pi) = (0.0, 0.0, 1.0f64, 0.0f64);
+        for v in &x {
+            re += v * pr;
+            im -= v * pi;
+            (pr, pi) = (pr * c - pi * s, pr * s + pi * c);
         }
-        if armed && a < 0.0 && b >= 0.0 {
-            crossings.push((k as f64 + a / (a - b)) * dt);
-            armed = false;
-        }
+        re * re + im * im
+    };
+    let grid: Vec<f64> = (0..)
+        .map(|k| F_MIN + k as f64 * F_STEP)
+        .take_while(|f| *f <= top)
+        .collect();
+    let p: Vec<f64> = grid.iter().map(|&f| power(f)).collect();
+    let (k, &peak) = p.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1))?;
+    if peak <= 0.0 || k == 0 || k + 1 == p.len() {
+        return None;
     }
-    let (first, last) = (crossings.first()?, crossings.last()?);
-    (crossings.len() >= 2 && last > first).then(|| (crossings.len() - 1) as f64 / (last - first))
+    let (a, b, c) = (p[k - 1], peak, p[k + 1]);
+    let shift = 0.5 * (a - c) / (a - 2.0 * b + c);
+    Some(grid[k] + shift.clamp(-0.5, 0.5) * F_STEP)
 }
 
 /// The band-pass centred on `centre` Hz with the bandwidth `width` Hz
@@ -200,6 +241,28 @@ mod tests {
         for &(_, r) in &w[3..w.len() - 3] {
             assert!((r / (30e3 / 2f64.sqrt()) - 1.0).abs() < 0.02, "{r}");
         }
+    }
+
+    #[test]
+    fn the_frequency_is_the_cycle_beside_a_larger_slow_return_and_a_vibration() {
+        // A 7 Hz cycle of 10 kN on a 0.66 Hz return of 40 kN (the vehicle
+        // drifting back to the centre) and a 20.6 Hz vibration of 4 kN:
+        // the slow return makes the mean crossings useless, the spectrum
+        // still peaks at 7 Hz.
+        let dt = 1e-3;
+        let tau = 2.0 * std::f64::consts::PI;
+        let s: Vec<f64> = (0..8000)
+            .map(|k| {
+                let t = k as f64 * dt;
+                40e3 * (tau * 0.66 * t).sin()
+                    + 10e3 * (tau * 7.0 * t).sin()
+                    + 4e3 * (tau * 20.6 * t).sin()
+            })
+            .collect();
+        let f0 = dominant_frequency(&s, dt).unwrap();
+        assert!((f0 - 7.0).abs() < 0.02, "{f0}");
+        // A constant ΣY (a curve taken steadily) has no f0.
+        assert_eq!(dominant_frequency(&vec![3.0; 8000], dt), None);
     }
 
     #[test]

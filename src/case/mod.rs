@@ -37,7 +37,7 @@
 //! before the flexible rail (in static equilibrium on the static
 //! continuation of the track beyond the section's ends, `rail_ends:
 //! elastic`, [`crate::track::continuation`]; in full mode `lead_in` before
-//! it, beyond the continuation's reach; with `rail_ends: pinned` on rigid
+//! it; with `rail_ends: pinned` on rigid
 //! track, the rails pinned at the section's ends as in the seed) and the
 //! run ends when the last wheel reaches
 //! the end of the flexible rail. Maxima are taken over the monitored zone:

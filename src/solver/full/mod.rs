@@ -370,7 +370,10 @@ impl<'a> FullMethod<'a> {
     /// and cant rise from straight track over the first second and are then
     /// held until the vehicle is at rest (at most 4 s). A static Newton from
     /// the centred position fails in flange contact; the dynamics do not.
-    /// On straight track `q = 0` already is the equilibrium.
+    /// On straight track `q = 0` already is the equilibrium. A wheel on
+    /// the continuation within its reach of the section's end settles on
+    /// the section's static state (the track is not integrated here): the
+    /// lead-in lets the rest die away.
     fn settle(&mut self) -> Result<(), SolverError> {
         let target = self.options.geometry;
         if target.is_tangent() && target.cant == 0.0 {
@@ -380,9 +383,10 @@ impl<'a> FullMethod<'a> {
         let mut chs = Vec::new();
         let mut wheels = self.locate(xv, &mut chs);
         match self.track {
-            TrackRef::Flexible(_) if on_track_dofs(&wheels, &chs) => {
+            TrackRef::Flexible(_) if wheels.iter().any(|w| w.point.is_some()) => {
                 return Err(SolverError::Setup(
-                    "a curving run must start with the whole vehicle before the flexible section and beyond the reach of its static continuation (a longer lead_in)".into(),
+                    "a curving run must start with the whole vehicle before the flexible section"
+                        .into(),
                 ));
             }
             TrackRef::Moving(_) => {

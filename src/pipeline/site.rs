@@ -424,6 +424,8 @@ pub fn plan_site(site: &Site) -> Result<SitePlan, PipelineError> {
     let speeds = speed::candidates(&standard, &layout, f.line_speed, radius)?;
     let study = site.study(&speeds, &layout, standard.ineffective.void_gap)?;
     let plan = study.plan()?;
+    // The vehicle, track and profiles before any case runs.
+    super::stages::check_case_inputs(&plan)?;
     Ok(SitePlan {
         criteria: Criteria {
             standard,
@@ -442,6 +444,7 @@ pub fn assess(
     out: &Path,
     on_event: &(dyn Fn(&Event<'_>) + Sync),
 ) -> Result<Assessment, PipelineError> {
+    super::stages::check_folder(out, "the results")?;
     let sp = plan_site(site)?;
     let summary: SweepSummary = simulate(&sp.plan, out, Shard::ALL, on_event)?;
     let set = read_results(&[out.to_path_buf()])?;

@@ -183,6 +183,13 @@ fn results_err(what: &str) -> impl Fn(PolarsError) -> PipelineError + '_ {
 /// cases. A bad `limits:` is found now, not after the whole sweep.
 fn check_plan_inputs(plan: &Plan) -> Result<(), PipelineError> {
     super::report_input(&plan.meta, String::new())?;
+    check_case_inputs(plan)
+}
+
+/// Checks the track, vehicle and profiles of each distinct combination of
+/// a plan's cases (`run`'s plan stage, and `assess` and `assess-route`
+/// before their sweep).
+pub(crate) fn check_case_inputs(plan: &Plan) -> Result<(), PipelineError> {
     let base = plan.meta.base_dir.as_ref().map(std::path::PathBuf::from);
     let mut seen: Vec<(&str, &str, &str, &str)> = Vec::new();
     for pc in &plan.cases {
@@ -197,6 +204,21 @@ fn check_plan_inputs(plan: &Plan) -> Result<(), PipelineError> {
             seen.push(key);
             crate::case::build::check_inputs(c, base.as_deref())?;
         }
+    }
+    Ok(())
+}
+
+/// An output folder `path` (`what` it is for) that exists must be a
+/// folder: checked before anything runs or is written.
+pub(crate) fn check_folder(path: &Path, what: &str) -> Result<(), PipelineError> {
+    if path.exists() && !path.is_dir() {
+        return Err(PipelineError::File(crate::fsio::FileError::new(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::AlreadyExists,
+                format!("exists and is not a folder: give {what} a folder (--out)"),
+            ),
+        )));
     }
     Ok(())
 }
@@ -370,15 +392,7 @@ pub fn run_study(
     on_event: OnStage<'_>,
 ) -> Result<RunOutcome, PipelineError> {
     // The report folder is checked before the run, not after it.
-    if paths.report.exists() && !paths.report.is_dir() {
-        return Err(PipelineError::File(crate::fsio::FileError::new(
-            &paths.report,
-            std::io::Error::new(
-                std::io::ErrorKind::AlreadyExists,
-                "exists and is not a folder: give the report a folder (--out)",
-            ),
-        )));
-    }
+    check_folder(&paths.report, "the report")?;
     let (plan, sweep) = simulate_study(study, &paths.results, Shard::ALL, on_event)?;
     let reduced = reduce_dir(
         std::slice::from_ref(&paths.results),

@@ -7,6 +7,7 @@
 //! any stiffness, the characteristic length of seed eq. (1)).
 
 use crate::config::{Checker, ConfigError, parse_yaml};
+use crate::ranges::Range;
 use crate::units::{
     Area, Damping, Inclination, Length, Mass, MassPerLength, Pressure, Quantity, RotationalDamping,
     RotationalStiffness, SecondMoment, SectionModulus, Stiffness,
@@ -200,6 +201,9 @@ pub const ELEMENTS_PER_BAY: (usize, usize) = (1, 32);
 /// Limits on the number of sleepers of a flexible section.
 pub const SLEEPERS: (usize, usize) = (3, 2000);
 
+/// A numeric field of a track file: its path, range, value (SI) and unit.
+type Field = (String, &'static Range, f64, &'static str);
+
 impl TrackParams {
     /// Reads and validates a track file's text; `origin` names it in errors.
     pub fn from_yaml(text: &str, origin: &str) -> Result<TrackParams, ConfigError> {
@@ -208,146 +212,196 @@ impl TrackParams {
         Ok(p)
     }
 
-    /// Checks every value against its documented range.
+    /// Checks every value against its documented range ([`crate::ranges::track`]).
     pub fn validate(&self, origin: &str) -> Result<(), ConfigError> {
         let mut c = Checker::new(origin);
-        let r = &self.rail;
-        c.positive("rail.young_modulus", r.young_modulus.si(), "Pa");
-        c.in_range("rail.poisson", r.poisson, 0.0, 0.499, "");
-        c.positive("rail.area", r.area.si(), "m^2");
-        c.positive("rail.mass_per_length", r.mass_per_length.si(), "kg/m");
-        c.positive("rail.i_vertical_bending", r.i_vertical_bending.si(), "m^4");
-        c.positive("rail.i_lateral_bending", r.i_lateral_bending.si(), "m^4");
-        c.positive("rail.torsion_constant", r.torsion_constant.si(), "m^4");
-        c.in_range(
-            "rail.shear_coefficient_vertical",
-            r.shear_coefficient_vertical,
-            1e-3,
-            1.0,
-            "",
-        );
-        c.in_range(
-            "rail.shear_coefficient_lateral",
-            r.shear_coefficient_lateral,
-            1e-3,
-            1.0,
-            "",
-        );
-        c.positive(
-            "rail.foot_section_modulus",
-            r.foot_section_modulus.si(),
-            "m^3",
-        );
-        c.positive(
-            "rail.foot_edge_section_modulus",
-            r.foot_edge_section_modulus.si(),
-            "m^3",
-        );
-        c.range(
-            "rail.inclination",
-            &crate::ranges::INCLINATION,
-            r.inclination.0,
-            &format!("{} rad", r.inclination.0),
-        );
-        c.in_range("rail.head_height", r.head_height.0, 0.01, 0.3, "m");
-        for (name, sd) in [
-            ("vertical", &self.pad.vertical),
-            ("lateral", &self.pad.lateral),
-        ] {
-            c.positive(&format!("pad.{name}.stiffness"), sd.stiffness.si(), "N/m");
-            c.non_negative(&format!("pad.{name}.damping"), sd.damping.si(), "Ns/m");
-        }
-        for (name, sd) in [
-            ("roll", &self.pad.roll),
-            ("rotation_vertical_plane", &self.pad.rotation_vertical_plane),
-            (
-                "rotation_horizontal_plane",
-                &self.pad.rotation_horizontal_plane,
-            ),
-        ] {
-            c.non_negative(
-                &format!("pad.{name}.stiffness"),
-                sd.stiffness.si(),
-                "Nm/rad",
-            );
-            c.non_negative(&format!("pad.{name}.damping"), sd.damping.si(), "Nms/rad");
+        for (path, range, value, unit) in self.ranged_fields() {
+            c.range(&path, range, value, &crate::ranges::shown(value, unit));
         }
         // Roll of the rail must be held by something: the pad roll spring.
         c.positive("pad.roll.stiffness", self.pad.roll.stiffness.si(), "Nm/rad");
-        let s = &self.sleeper;
-        c.positive("sleeper.mass", s.mass.si(), "kg");
-        c.positive("sleeper.roll_inertia", s.roll_inertia.si(), "kg m^2");
-        c.in_range("sleeper.spacing", s.spacing.si(), 0.3, 1.5, "m");
-        c.in_range(
-            "sleeper.rail_seat_half_distance",
-            s.rail_seat_half_distance.si(),
-            0.5,
-            1.0,
-            "m",
-        );
-        let b = &self.ballast;
-        if b.vertical.classes.is_empty() {
+        if self.ballast.vertical.classes.is_empty() {
             c.fail(
                 "ballast.vertical.classes",
                 "at least one stiffness class with its damping is needed",
             );
         }
-        for (i, cl) in b.vertical.classes.iter().enumerate() {
-            c.positive(
-                &format!("ballast.vertical.classes[{i}].stiffness"),
-                cl.stiffness.si(),
+        c.finish()
+    }
+
+    /// Every numeric field: its path, range, value (SI) and unit (the
+    /// rail's and pad's here, the others from [`TrackParams::support_fields`]).
+    fn ranged_fields(&self) -> Vec<Field> {
+        use crate::ranges::track as t;
+        let mut out = Vec::new();
+        let mut f = |p: &str, range: &'static Range, v: f64, unit: &'static str| {
+            out.push((p.to_string(), range, v, unit));
+        };
+        let r = &self.rail;
+        f(
+            "rail.young_modulus",
+            &t::YOUNG_MODULUS,
+            r.young_modulus.si(),
+            "Pa",
+        );
+        f("rail.poisson", &t::POISSON, r.poisson, "");
+        f("rail.area", &t::RAIL_AREA, r.area.si(), "m^2");
+        f(
+            "rail.mass_per_length",
+            &t::RAIL_MASS,
+            r.mass_per_length.si(),
+            "kg/m",
+        );
+        let i = &t::RAIL_SECOND_MOMENT;
+        f(
+            "rail.i_vertical_bending",
+            i,
+            r.i_vertical_bending.si(),
+            "m^4",
+        );
+        f("rail.i_lateral_bending", i, r.i_lateral_bending.si(), "m^4");
+        f("rail.torsion_constant", i, r.torsion_constant.si(), "m^4");
+        let sc = &t::SHEAR_COEFFICIENT;
+        f(
+            "rail.shear_coefficient_vertical",
+            sc,
+            r.shear_coefficient_vertical,
+            "",
+        );
+        f(
+            "rail.shear_coefficient_lateral",
+            sc,
+            r.shear_coefficient_lateral,
+            "",
+        );
+        let w = &t::SECTION_MODULUS;
+        f(
+            "rail.foot_section_modulus",
+            w,
+            r.foot_section_modulus.si(),
+            "m^3",
+        );
+        f(
+            "rail.foot_edge_section_modulus",
+            w,
+            r.foot_edge_section_modulus.si(),
+            "m^3",
+        );
+        f("rail.head_height", &t::HEAD_HEIGHT, r.head_height.0, "m");
+        f(
+            "rail.inclination",
+            &crate::ranges::INCLINATION,
+            r.inclination.0,
+            "rad",
+        );
+        let pad = &self.pad;
+        for (name, sd) in [("vertical", &pad.vertical), ("lateral", &pad.lateral)] {
+            let (k, d) = (sd.stiffness.si(), sd.damping.si());
+            f(
+                &format!("pad.{name}.stiffness"),
+                &t::PAD_STIFFNESS,
+                k,
                 "N/m",
             );
-            c.positive(
-                &format!("ballast.vertical.classes[{i}].damping"),
-                cl.damping.si(),
-                "Ns/m",
+            f(&format!("pad.{name}.damping"), &t::PAD_DAMPING, d, "Ns/m");
+        }
+        for (name, sd) in [
+            ("roll", &pad.roll),
+            ("rotation_vertical_plane", &pad.rotation_vertical_plane),
+            ("rotation_horizontal_plane", &pad.rotation_horizontal_plane),
+        ] {
+            let (k, d) = (sd.stiffness.si(), sd.damping.si());
+            f(
+                &format!("pad.{name}.stiffness"),
+                &t::PAD_ROTATIONAL_STIFFNESS,
+                k,
+                "Nm/rad",
+            );
+            f(
+                &format!("pad.{name}.damping"),
+                &t::PAD_ROTATIONAL_DAMPING,
+                d,
+                "Nms/rad",
             );
         }
-        c.positive(
-            "ballast.vertical.default_stiffness",
-            b.vertical.default_stiffness.si(),
-            "N/m",
+        out.extend(self.support_fields());
+        out
+    }
+
+    /// The sleeper's, the ballast's and the flexible section's fields, as
+    /// [`TrackParams::ranged_fields`].
+    fn support_fields(&self) -> Vec<Field> {
+        use crate::ranges::track as t;
+        let mut out = Vec::new();
+        let mut f = |p: &str, range: &'static Range, v: f64, unit: &'static str| {
+            out.push((p.to_string(), range, v, unit));
+        };
+        let s = &self.sleeper;
+        f("sleeper.mass", &t::SLEEPER_MASS, s.mass.si(), "kg");
+        f(
+            "sleeper.roll_inertia",
+            &t::SLEEPER_ROLL_INERTIA,
+            s.roll_inertia.si(),
+            "kg m^2",
         );
-        c.in_range(
-            "ballast.vertical.damping_ratio",
-            b.vertical.damping_ratio,
-            1e-3,
-            2.0,
-            "",
-        );
-        c.in_range(
-            "ballast.vertical.damping_onset",
-            b.vertical.damping_onset.0,
-            1e-6,
-            1e-3,
+        f("sleeper.spacing", &t::SLEEPER_SPACING, s.spacing.si(), "m");
+        let h = s.rail_seat_half_distance.si();
+        f(
+            "sleeper.rail_seat_half_distance",
+            &t::RAIL_SEAT_HALF_DISTANCE,
+            h,
             "m",
         );
-        c.positive("ballast.lateral.stiffness", b.lateral.stiffness.si(), "N/m");
-        c.non_negative("ballast.lateral.damping", b.lateral.damping.si(), "Ns/m");
-        c.in_range(
+        let v = &self.ballast.vertical;
+        for (i, cl) in v.classes.iter().enumerate() {
+            let p = format!("ballast.vertical.classes[{i}]");
+            let (k, d) = (cl.stiffness.si(), cl.damping.si());
+            f(&format!("{p}.stiffness"), &t::BALLAST_STIFFNESS, k, "N/m");
+            f(&format!("{p}.damping"), &t::BALLAST_DAMPING, d, "Ns/m");
+        }
+        let k = v.default_stiffness.si();
+        f(
+            "ballast.vertical.default_stiffness",
+            &t::BALLAST_STIFFNESS,
+            k,
+            "N/m",
+        );
+        f(
+            "ballast.vertical.damping_ratio",
+            &t::BALLAST_DAMPING_RATIO,
+            v.damping_ratio,
+            "",
+        );
+        f(
+            "ballast.vertical.damping_onset",
+            &t::BALLAST_DAMPING_ONSET,
+            v.damping_onset.0,
+            "m",
+        );
+        let l = &self.ballast.lateral;
+        f(
+            "ballast.lateral.stiffness",
+            &t::LATERAL_BALLAST_STIFFNESS,
+            l.stiffness.si(),
+            "N/m",
+        );
+        f(
+            "ballast.lateral.damping",
+            &t::LATERAL_BALLAST_DAMPING,
+            l.damping.si(),
+            "Ns/m",
+        );
+        f(
             "ballast.lateral.voided_fraction",
-            b.lateral.voided_fraction,
-            0.0,
-            1.0,
+            &t::VOIDED_FRACTION,
+            l.voided_fraction,
             "",
         );
-        let f = &self.flexible;
-        c.in_range(
-            "flexible.sleepers",
-            f.sleepers as f64,
-            SLEEPERS.0 as f64,
-            SLEEPERS.1 as f64,
-            "",
-        );
-        c.in_range(
-            "flexible.elements_per_bay",
-            f.elements_per_bay as f64,
-            ELEMENTS_PER_BAY.0 as f64,
-            ELEMENTS_PER_BAY.1 as f64,
-            "",
-        );
-        c.finish()
+        let fl = &self.flexible;
+        f("flexible.sleepers", &t::SLEEPERS, fl.sleepers as f64, "");
+        let e = fl.elements_per_bay as f64;
+        f("flexible.elements_per_bay", &t::ELEMENTS_PER_BAY, e, "");
+        out
     }
 
     /// The vertical ballast damping per sleeper end for stiffness `k`:
@@ -446,7 +500,7 @@ mod tests {
             .replace("poisson: 0.288", "poisson: 0.7");
         let e = TrackParams::from_yaml(&text, "t.yaml").unwrap_err();
         assert_eq!(e.path, "rail.poisson");
-        assert!(e.message.contains("between 0 and 0.499"), "{e}");
+        assert!(e.message.contains("0 to 0.49"), "{e}");
         let text = include_str!("../../scenarios/tracks/ballasted-60e1.yaml")
             .replace("elements_per_bay: 8 ", "elements_per_bay: 40 ");
         let e = TrackParams::from_yaml(&text, "t.yaml").unwrap_err();

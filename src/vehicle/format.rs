@@ -6,11 +6,14 @@
 //! mirror image). Every error names the file, the YAML path and what is
 //! allowed, e.g. `class91.yaml: field `elements[2].at[0].bodies[1]`: unknown
 //! body `bogie-3`; the bodies and wheelsets are: carbody, bogie-1, ...`.
+//! The range of every number (masses, inertias, coordinates, stiffnesses,
+//! dampings, clearances, blow-off forces) is in [`crate::ranges::vehicle`].
 
 use super::{
     Axis, BlowOff, Body, DofKind, Element, ElementKind, Engagement, Part, Vehicle, Wheelset,
 };
 use crate::config::{Checker, ConfigError, parse_yaml};
+use crate::ranges::{Range, shown, vehicle as r};
 use crate::units::{Dimension, Force, Inertia, Length, Mass, Speed, parse_quantity};
 use nalgebra::Vector3;
 use serde::{Deserialize, Deserializer};
@@ -206,6 +209,18 @@ fn point(p: &[Length; 3]) -> Vector3<f64> {
     Vector3::new(p[0].0, p[1].0, p[2].0)
 }
 
+/// `value` (SI, `unit`) at `path` must lie in `range` ([`crate::ranges::vehicle`]).
+fn in_range(c: &mut Checker, path: &str, range: &Range, value: f64, unit: &str) {
+    c.range(path, range, value, &shown(value, unit));
+}
+
+/// The three coordinates of a point at `path` in their ranges.
+fn check_point(c: &mut Checker, path: &str, p: &[Length; 3]) {
+    for (k, range) in [&r::X, &r::Y, &r::Z].into_iter().enumerate() {
+        in_range(c, &format!("{path}[{k}]"), range, p[k].0, "m");
+    }
+}
+
 /// Parses and validates a vehicle file.
 pub(super) fn parse(text: &str, origin: &str) -> Result<Vehicle, ConfigError> {
     let file: VehicleFile = parse_yaml(text, origin)?;
@@ -218,7 +233,7 @@ fn validate(file: VehicleFile, origin: &str) -> Result<Vehicle, ConfigError> {
         c.fail("name", "must not be empty");
     }
     if let Some(v) = file.max_speed {
-        c.positive("max_speed", v.0, "m/s");
+        c.range("max_speed", &r::MAX_SPEED, v.0, &shown(v.0, "m/s"));
     }
     let mut names = PartNames::default();
     let bodies = validate_bodies(&mut c, &mut names, &file.bodies);
@@ -268,10 +283,21 @@ fn validate_bodies(c: &mut Checker, names: &mut PartNames, specs: &[BodySpec]) -
     for (i, b) in specs.iter().enumerate() {
         let p = format!("bodies[{i}]");
         names.claim(c, &format!("{p}.name"), &b.name, Part::Body(i));
-        c.positive(&format!("{p}.mass"), b.mass.0, "kg");
-        c.positive(&format!("{p}.inertia.roll"), b.inertia.roll.0, "kg m^2");
-        c.positive(&format!("{p}.inertia.pitch"), b.inertia.pitch.0, "kg m^2");
-        c.positive(&format!("{p}.inertia.yaw"), b.inertia.yaw.0, "kg m^2");
+        in_range(c, &format!("{p}.mass"), &r::BODY_MASS, b.mass.0, "kg");
+        for (name, v) in [
+            ("roll", b.inertia.roll.0),
+            ("pitch", b.inertia.pitch.0),
+            ("yaw", b.inertia.yaw.0),
+        ] {
+            in_range(
+                c,
+                &format!("{p}.inertia.{name}"),
+                &r::BODY_INERTIA,
+                v,
+                "kg m^2",
+            );
+        }
+        check_point(c, &format!("{p}.cog"), &b.cog);
         let dofs = match &b.dofs {
             None => DofKind::ALL.to_vec(),
             Some(list) => {
@@ -317,22 +343,33 @@ fn validate_wheelsets(
     for (i, w) in specs.iter().enumerate() {
         let p = format!("wheelsets[{i}]");
         names.claim(c, &format!("{p}.name"), &w.name, Part::Wheelset(i));
-        c.positive(&format!("{p}.mass"), w.mass.0, "kg");
-        c.positive(&format!("{p}.inertia.roll"), w.inertia.roll.0, "kg m^2");
-        c.positive(&format!("{p}.inertia.yaw"), w.inertia.yaw.0, "kg m^2");
-        c.positive(&format!("{p}.inertia.spin"), w.inertia.spin.0, "kg m^2");
-        c.in_range(
+        in_range(c, &format!("{p}.x"), &r::X, w.x.0, "m");
+        in_range(c, &format!("{p}.mass"), &r::WHEELSET_MASS, w.mass.0, "kg");
+        for (name, v) in [
+            ("roll", w.inertia.roll.0),
+            ("yaw", w.inertia.yaw.0),
+            ("spin", w.inertia.spin.0),
+        ] {
+            in_range(
+                c,
+                &format!("{p}.inertia.{name}"),
+                &r::WHEELSET_INERTIA,
+                v,
+                "kg m^2",
+            );
+        }
+        in_range(
+            c,
             &format!("{p}.wheel_radius"),
+            &r::WHEEL_RADIUS,
             w.wheel_radius.0,
-            0.1,
-            1.0,
             "m",
         );
-        c.in_range(
+        in_range(
+            c,
             &format!("{p}.contact_half_spacing"),
+            &r::CONTACT_HALF_SPACING,
             w.contact_half_spacing.0,
-            0.3,
-            1.0,
             "m",
         );
         wheelsets.push(Wheelset {
@@ -396,6 +433,11 @@ fn place_elements(
         }
         for (k, pl) in spec.at.iter().enumerate() {
             let pp = format!("{p}.at[{k}]");
+            for (name, pt) in [("point", &pl.point), ("point_second", &pl.point_second)] {
+                if let Some(pt) = pt {
+                    check_point(c, &format!("{pp}.{name}"), pt);
+                }
+            }
             let Some((first, second)) = placement_parts(c, &pp, pl, names, &all_names) else {
                 continue;
             };
@@ -671,8 +713,8 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
             };
             let k = quantity(c, &stiffness_path, &s.stiffness, ks, true, t)?;
             let d = quantity(c, &damping_path, &s.damping, cs, false, t).unwrap_or(0.0);
-            c.positive(&stiffness_path, k, ku);
-            c.non_negative(&damping_path, d, cu);
+            in_range(c, &stiffness_path, &r::STIFFNESS, k, ku);
+            in_range(c, &damping_path, &r::DAMPING, d, cu);
             Some(if t == ElementType::Spring {
                 ElementKind::Spring {
                     stiffness: k,
@@ -691,6 +733,7 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
             forbid(c, p, "engages", &s.engages, t);
             let d = quantity(c, &damping_path, &s.damping, Dimension::Damping, true, t)?;
             c.positive(&damping_path, d, "Ns/m");
+            in_range(c, &damping_path, &r::DAMPING, d, "Ns/m");
             let after_path = format!("{p}.damping_after_blow_off");
             let after = quantity(
                 c,
@@ -703,8 +746,20 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
             let blow_off = match (s.blow_off_force, after) {
                 (None, None) => None,
                 (Some(f), Some(a)) => {
-                    c.positive(&format!("{p}.blow_off_force"), f.0, "N");
-                    c.in_range(&after_path, a, 0.0, d, "Ns/m");
+                    in_range(
+                        c,
+                        &format!("{p}.blow_off_force"),
+                        &r::BLOW_OFF_FORCE,
+                        f.0,
+                        "N",
+                    );
+                    in_range(c, &after_path, &r::DAMPING, a, "Ns/m");
+                    if a > d {
+                        c.fail(
+                            &after_path,
+                            format!("must be at most `damping` ({d} Ns/m); got {a} Ns/m"),
+                        );
+                    }
                     Some(BlowOff {
                         force: f.0,
                         damping_after: a,
@@ -742,7 +797,7 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
                 true,
                 t,
             )?;
-            c.positive(&stiffness_path, k, "N/m");
+            in_range(c, &stiffness_path, &r::STIFFNESS, k, "N/m");
             let clearance_path = format!("{p}.clearance");
             let Some(g) = s.clearance else {
                 c.fail(
@@ -754,7 +809,7 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
                 );
                 return None;
             };
-            c.non_negative(&clearance_path, g.0, "m");
+            in_range(c, &clearance_path, &r::CLEARANCE, g.0, "m");
             Some(ElementKind::BumpStop {
                 clearance: g.0,
                 stiffness: k,
@@ -776,6 +831,7 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
                 t,
             )?;
             c.positive(&damping_path, d, "Nms/rad");
+            in_range(c, &damping_path, &r::DAMPING, d, "Nms/rad");
             Some(ElementKind::RotationalDamper { damping: d })
         }
     }
@@ -845,7 +901,7 @@ elements:
     fn negative_mass_is_refused_with_range() {
         let e = err(&MINIMAL.replace("mass: 1000 kg", "mass: -1000 kg"));
         assert_eq!(e.path, "bodies[0].mass");
-        assert!(e.message.contains("> 0"), "{e}");
+        assert!(e.message.contains("1 kg to 300 t"), "{e}");
     }
 
     #[test]
@@ -928,7 +984,7 @@ elements:
         // out-of-range wheel radius
         let e = err(&MINIMAL.replace("wheel_radius: 0.5 m", "wheel_radius: 5 m"));
         assert_eq!(e.path, "wheelsets[0].wheel_radius");
-        assert!(e.message.contains("between 0.1 and 1"), "{e}");
+        assert!(e.message.contains("0.1 to 1 m"), "{e}");
         // unknown element type and DOF names come from serde with the allowed values
         let e = err(&MINIMAL.replace("type: spring", "type: coil"));
         assert_eq!(e.path, "elements[0].type");

@@ -17,6 +17,9 @@
 //!     assumption: ...                  # optional: how it is applied here and why
 //! ```
 //!
+//! A limit's `max` lies in the range of its quantity's dimension
+//! ([`crate::ranges::standard`]: a force, a stress or pressure, a ratio).
+//!
 //! A value passes when `max_value <= limit`; `utilisation_pct` is
 //! 100·max_value/limit. A limit on a quantity that the cases do not give (Y/Q
 //! needs the full model on curves) has no rows in the check.
@@ -36,6 +39,7 @@ use super::error::{VerdictError, polars};
 use crate::config::{ConfigError, parse_yaml};
 use crate::embedded::{Kind, Source};
 use crate::quantity::Quantity;
+use crate::ranges::standard as R;
 use crate::units::parse_quantity;
 use polars::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -136,11 +140,16 @@ impl Limits {
                     ));
                 }
             };
-            if !(si.is_finite() && si > 0.0) {
+            let (range, unit) = match q.dimension() {
+                Some(crate::units::Dimension::Force) => (&R::LIMIT_FORCE, "N"),
+                Some(_) => (&R::LIMIT_STRESS, "Pa"),
+                None => (&R::LIMIT_RATIO, ""),
+            };
+            if !range.contains(si) {
                 return Err(ConfigError::new(
                     origin,
                     at("max"),
-                    format!("must be > 0; got {si}"),
+                    range.message(&crate::ranges::shown(si, unit)),
                 ));
             }
             if l.source.trim().is_empty() {

@@ -102,7 +102,7 @@ fn mutated(dir: &Path, k: usize, line: &str) -> std::path::PathBuf {
 
 /// Runs `args`, asserting an input error: exit 2, the message naming
 /// `field`, no NaN or inf, done within a few seconds.
-fn refused(args: &[&str], field: &str, what: &str) {
+fn refused(args: &[&str], field: &str, what: &str) -> String {
     let start = Instant::now();
     let out = voidtrack().args(args).output().unwrap();
     let took = start.elapsed();
@@ -133,6 +133,7 @@ fn refused(args: &[&str], field: &str, what: &str) {
         took < Duration::from_secs(20),
         "{what}: took {took:?} to refuse"
     );
+    err.into_owned()
 }
 
 #[test]
@@ -569,4 +570,476 @@ fn a_case_build_error_names_the_case_file() {
         String::from_utf8_lossy(&voidtrack().args(args).output().unwrap().stderr).into_owned();
     assert!(err.contains("beyond.yaml"), "{err}");
     assert!(!err.contains("case: field"), "{err}");
+}
+
+/// The shipped input files whose every numeric field has a range
+/// (`voidtrack::ranges::every`), with the kind of file (the ranges'
+/// `input`). The degradation's files (settlement laws, EN 13848-5 levels)
+/// are not among them.
+fn shipped_files() -> Vec<(&'static str, std::path::PathBuf)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for (kind, dir) in [
+        ("vehicle", "scenarios/vehicles"),
+        ("track", "scenarios/tracks"),
+    ] {
+        let mut in_dir: Vec<_> = std::fs::read_dir(root.join(dir))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+            .collect();
+        in_dir.sort();
+        files.extend(in_dir.into_iter().map(|p| (kind, p)));
+    }
+    for f in [
+        "network-rail-ineffective-sleepers.yaml",
+        "fra-213-109-crossties.yaml",
+    ] {
+        files.push(("standard", root.join("standards").join(f)));
+    }
+    files.push(("limits", root.join("standards/limits.yaml")));
+    files
+}
+
+/// Every numeric leaf of a YAML document: its path as the errors write it
+/// (`bodies[1].inertia.roll`) and its value. A leaf is numeric when it is a
+/// number or a string `NUMBER UNIT` (`2.6 MN/m`).
+fn numeric_leaves(v: &serde_yaml::Value, path: &str, out: &mut Vec<String>) {
+    use serde_yaml::Value;
+    match v {
+        Value::Mapping(m) => {
+            for (k, x) in m {
+                let k = k.as_str().unwrap_or_default();
+                let p = if path.is_empty() {
+                    k.to_string()
+                } else {
+                    format!("{path}.{k}")
+                };
+                numeric_leaves(x, &p, out);
+            }
+        }
+        Value::Sequence(s) => {
+            for (i, x) in s.iter().enumerate() {
+                numeric_leaves(x, &format!("{path}[{i}]"), out);
+            }
+        }
+        // A rail section's name (`60E1`) reads as a YAML number.
+        Value::Number(_) if !path.ends_with("rail.section") => out.push(path.to_string()),
+        Value::String(s) => {
+            if let Some((n, unit)) = s.trim().split_once(' ')
+                && n.parse::<f64>().is_ok()
+                && !unit.trim().is_empty()
+                && unit.len() <= 10
+            {
+                out.push(path.to_string());
+            }
+        }
+        _ => {}
+    }
+}
+
+/// `path` as the ranges write fields: an index followed by a field is
+/// `[]` (`bodies[1].mass` -> `bodies[].mass`); a coordinate's index stays.
+fn field_of(path: &str) -> String {
+    let mut out = String::new();
+    let mut rest = path;
+    while let Some(i) = rest.find('[') {
+        let j = rest[i..].find(']').unwrap() + i;
+        out.push_str(&rest[..i]);
+        if rest[j + 1..].starts_with('.') {
+            out.push_str("[]");
+        } else {
+            out.push_str(&rest[i..=j]);
+        }
+        rest = &rest[j + 1..];
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Whether `field` matches `pattern`, where `*` is any run of characters
+/// without a `.`.
+fn glob(pattern: &str, field: &str) -> bool {
+    match pattern.split_once('*') {
+        None => pattern == field,
+        Some((head, tail)) => {
+            field.starts_with(head)
+                && (head.len()..=field.len())
+                    .any(|k| !field[head.len()..k].contains('.') && glob(tail, &field[k..]))
+        }
+    }
+}
+
+/// The ranges of `kind`'s files that hold field `path`.
+fn ranges_of(kind: &str, path: &str) -> Vec<&'static voidtrack::ranges::Range> {
+    let field = field_of(path);
+    voidtrack::ranges::every()
+        .filter(|r| r.input.split(", ").any(|i| i == kind))
+        .filter(|r| {
+            let fields = r.field.split(" (").next().unwrap();
+            fields.split(", ").any(|p| glob(p, &field))
+        })
+        .collect()
+}
+
+/// Values just outside the union of `ranges` (SI): below and above.
+fn outside(ranges: &[&voidtrack::ranges::Range]) -> [f64; 2] {
+    let lo = ranges.iter().map(|r| r.min).fold(f64::INFINITY, f64::min);
+    let hi = ranges
+        .iter()
+        .map(|r| r.max)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let below = if lo > 0.0 {
+        lo / 2.0
+    } else {
+        lo - 1.0_f64.max(lo.abs())
+    };
+    let above = if hi > 0.0 {
+        2.0 * hi + 1.0
+    } else {
+        hi + 1.0_f64.max(hi.abs())
+    };
+    [below, above]
+}
+
+/// `doc` with the leaf at `path` set to `value`.
+fn set_leaf(doc: &mut serde_yaml::Value, path: &str, value: serde_yaml::Value) {
+    let mut v = doc;
+    for part in path.split('.') {
+        let (key, idx) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        v = v.get_mut(key).unwrap();
+        for n in idx.split(['[', ']']).filter(|s| !s.is_empty()) {
+            v = v.get_mut(n.parse::<usize>().unwrap()).unwrap();
+        }
+    }
+    *v = value;
+}
+
+/// Parses input text of `kind` as the program does; the error's text.
+fn parse_input(kind: &str, text: &str, origin: &str) -> Result<(), String> {
+    match kind {
+        "vehicle" => voidtrack::vehicle::Vehicle::from_yaml(text, origin)
+            .map(drop)
+            .map_err(|e| e.to_string()),
+        "track" => voidtrack::track::TrackParams::from_yaml(text, origin)
+            .map(drop)
+            .map_err(|e| e.to_string()),
+        "standard" => voidtrack::standards::Standard::parse(text, origin)
+            .map(drop)
+            .map_err(|e| e.to_string()),
+        _ => voidtrack::verdict::Limits::parse(text, origin)
+            .map(drop)
+            .map_err(|e| e.to_string()),
+    }
+}
+
+/// A mutated shipped file: (kind, field path, value, YAML text).
+type Mutation = (&'static str, String, f64, String);
+
+/// Every numeric field of every shipped vehicle, track, standard and
+/// limits file set just below and just above its documented range.
+fn file_mutations() -> Vec<Mutation> {
+    let mut out = Vec::new();
+    for (kind, file) in shipped_files() {
+        let text = std::fs::read_to_string(&file).unwrap();
+        let name = file.display().to_string();
+        // The shipped file itself is valid.
+        parse_input(kind, &text, &name).unwrap_or_else(|e| panic!("{e}"));
+        let doc: serde_yaml::Value = serde_yaml::from_str(&text).unwrap();
+        let mut leaves = Vec::new();
+        numeric_leaves(&doc, "", &mut leaves);
+        for path in leaves {
+            let ranges = ranges_of(kind, &path);
+            assert!(
+                !ranges.is_empty(),
+                "{name}: field `{path}` has no documented range in src/ranges/"
+            );
+            for v in outside(&ranges) {
+                let mut d = doc.clone();
+                let value = if v.fract() == 0.0 && v.abs() < 1e15 {
+                    serde_yaml::Value::from(v as i64)
+                } else {
+                    serde_yaml::Value::from(v)
+                };
+                set_leaf(&mut d, &path, value);
+                out.push((kind, path.clone(), v, serde_yaml::to_string(&d).unwrap()));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_numeric_field_of_every_shipped_file_is_refused_outside_its_range() {
+    let t0 = Instant::now();
+    let mutations = file_mutations();
+    assert!(mutations.len() >= 500, "{} mutations", mutations.len());
+    for (kind, path, v, text) in &mutations {
+        let e = parse_input(kind, text, "mutated.yaml")
+            .expect_err(&format!("{kind} field `{path}` = {v} (SI) was accepted"));
+        assert!(
+            e.contains("mutated.yaml") && e.contains(&format!("`{path}`")),
+            "{kind} `{path}` = {v}: the message does not name the file and field: {e}"
+        );
+        assert!(
+            !e.contains("NaN") && !e.contains("inf "),
+            "{kind} `{path}`: {e}"
+        );
+    }
+    assert!(t0.elapsed() < Duration::from_secs(20), "{:?}", t0.elapsed());
+}
+
+/// The command and files that read a file of `kind` at `file` (written in
+/// `dir`): a case, a study or a check that stops at once on a bad input,
+/// and cannot run long on a good one (`max_work: 1`).
+fn reading_command(dir: &Path, kind: &str, file: &Path, k: usize) -> Vec<String> {
+    let f = file.display().to_string();
+    let out = dir.join(format!("out-{k}")).display().to_string();
+    let case = |field: &str| {
+        let p = dir.join(format!("case-{k}.yaml"));
+        std::fs::write(
+            &p,
+            format!(
+                "{}speed: 100 mph\nsleepers: 30\nmax_work: 1\n{field}: {f}\n",
+                if field == "vehicle" {
+                    ""
+                } else {
+                    "vehicle: class91\n"
+                }
+            ),
+        )
+        .unwrap();
+        vec![
+            "simulate".to_string(),
+            p.display().to_string(),
+            "--out".into(),
+            out.clone(),
+        ]
+    };
+    match kind {
+        "vehicle" => case("vehicle"),
+        "track" => case("track"),
+        "standard" => [
+            "check",
+            "--standard",
+            &f,
+            "--layout",
+            "SSVSS",
+            "--line-speed",
+            "90mph",
+            "--radius",
+            "tangent",
+        ]
+        .map(String::from)
+        .to_vec(),
+        _ => {
+            let p = dir.join(format!("study-{k}.yaml"));
+            std::fs::write(
+                &p,
+                format!(
+                    "study: s{k}\nlimits: {f}\ncase: {{vehicle: class91, max_work: 1}}\nlayouts: [{{name: one, pattern: SSVSS}}]\nmatrix:\n  - {{speed: 100 mph}}\n"
+                ),
+            )
+            .unwrap();
+            vec![
+                "run".to_string(),
+                p.display().to_string(),
+                "--out".into(),
+                out.clone(),
+                "--results".into(),
+                format!("{out}-results"),
+            ]
+        }
+    }
+}
+
+#[test]
+fn a_shipped_file_out_of_range_is_refused_by_the_commands_naming_file_and_field() {
+    // One mutation per field and direction through the binary: exit 2,
+    // the message naming the mutated file and the field, nothing written.
+    let dir = tempfile::tempdir().unwrap();
+    let mut seen = std::collections::HashSet::new();
+    let t0 = Instant::now();
+    let mut n = 0;
+    for (k, (kind, path, v, text)) in file_mutations().into_iter().enumerate() {
+        if !seen.insert((kind, field_of(&path), v > 0.0)) {
+            continue;
+        }
+        let file = dir.path().join(format!("{kind}-{k}.yaml"));
+        std::fs::write(&file, &text).unwrap();
+        let args = reading_command(dir.path(), kind, &file, k);
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let what = format!("{kind} `{path}` = {v}");
+        let err = refused(&a, &format!("`{path}`"), &what);
+        assert!(err.contains(&file.display().to_string()), "{what}: {err}");
+        n += 1;
+    }
+    assert!(n >= 80, "{n} commands");
+    let written: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|f| f.starts_with("out-"))
+        .collect();
+    assert!(written.is_empty(), "{written:?}");
+    eprintln!(
+        "{n} mutated shipped files refused by the commands in {:?}",
+        t0.elapsed()
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Any field of the shipped track set anywhere inside its documented
+    /// range is accepted; anywhere outside, refused naming it.
+    #[test]
+    fn a_track_file_is_valid_exactly_inside_its_ranges(
+        pick in 0usize..1000,
+        f in 0.0f64..1.0,
+        far in 1.0f64..1e6,
+    ) {
+        let text = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/tracks/ballasted-60e1.yaml"),
+        ).unwrap();
+        let doc: serde_yaml::Value = serde_yaml::from_str(&text).unwrap();
+        let mut leaves = Vec::new();
+        numeric_leaves(&doc, "", &mut leaves);
+        let path = &leaves[pick % leaves.len()];
+        let r = ranges_of("track", path)[0];
+        let counts = path.starts_with("flexible.");
+        // Inside: log-uniform over a wide range, else uniform; above 0 where the
+        // range starts at 0 (the roll spring must hold the rail).
+        let inside = if r.min > 0.0 && r.max / r.min > 100.0 {
+            r.min * (r.max / r.min).powf(f)
+        } else {
+            r.min + (r.max - r.min) * f.max(1e-3)
+        };
+        let inside = if counts { inside.round() } else { inside };
+        let mut d = doc.clone();
+        let value = if counts { serde_yaml::Value::from(inside as i64) } else { serde_yaml::Value::from(inside) };
+        set_leaf(&mut d, path, value);
+        let ok = parse_input("track", &serde_yaml::to_string(&d).unwrap(), "p.yaml");
+        prop_assert!(ok.is_ok(), "`{}` = {}: {:?}", path, inside, ok);
+        let beyond = if f < 0.5 { r.min - far * r.min.abs().max(1e-3) } else { r.max + far * r.max.abs() };
+        let beyond = if counts { beyond.round() } else { beyond };
+        let mut d = doc.clone();
+        let value = if counts { serde_yaml::Value::from(beyond as i64) } else { serde_yaml::Value::from(beyond) };
+        set_leaf(&mut d, path, value);
+        let e = parse_input("track", &serde_yaml::to_string(&d).unwrap(), "p.yaml").unwrap_err();
+        prop_assert!(e.contains("p.yaml") && e.contains(&format!("`{}`", path)), "{}", e);
+    }
+}
+
+#[test]
+fn a_bad_reference_stops_assess_and_assess_route_before_they_simulate() {
+    // A bad limits or vehicle reference of a site, or of a route's
+    // defaults, and an --out that is a file: exit 2 at once, nothing
+    // written.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let a_file = d.join("a-file");
+    std::fs::write(&a_file, "x").unwrap();
+    let class91 = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/vehicles/class91.yaml"),
+    )
+    .unwrap();
+    // A vehicle whose wheels are 3 m in radius.
+    std::fs::write(
+        d.join("big-wheels.yaml"),
+        class91.replace("wheel_radius: 0.485 m", "wheel_radius: 3 m"),
+    )
+    .unwrap();
+    let site = "site: s\nline_speed: 125 mph\nvehicle: class91\nballast_stiffness: 60 kN/mm\nlayout: SSVSS\nlimits: limits\n";
+    let route_sites = "site,title,position_km\ns1,one,1.0\n";
+    let readings = "site,sleeper,position_m,gap_mm,status\n".to_string()
+        + &(0..5)
+            .map(|i| format!("s1,{i},{}.0,{},\n", i, if i == 2 { 9.0 } else { 0.0 }))
+            .collect::<String>();
+    std::fs::write(d.join("sites.csv"), route_sites).unwrap();
+    std::fs::write(d.join("readings.csv"), readings).unwrap();
+    let route = "route: r\nsites: sites.csv\nreadings: readings.csv\ndefaults:\n  line_speed: 125 mph\n  ballast_stiffness: 60 kN/mm\n  vehicle: class91\n  limits: limits\n";
+    let cases: [(&str, &str, &str, &str, bool); 7] = [
+        (
+            "assess",
+            "limits: limits",
+            "limits: no-such-limits",
+            "no-such-limits",
+            false,
+        ),
+        (
+            "assess",
+            "vehicle: class91",
+            "vehicle: no-such-vehicle",
+            "no-such-vehicle",
+            false,
+        ),
+        (
+            "assess",
+            "vehicle: class91",
+            "vehicle: big-wheels.yaml",
+            "wheel_radius",
+            false,
+        ),
+        ("assess", "", "", "not a folder", true),
+        (
+            "assess-route",
+            "limits: limits",
+            "limits: no-such-limits",
+            "defaults.limits",
+            false,
+        ),
+        (
+            "assess-route",
+            "vehicle: class91",
+            "vehicle: big-wheels.yaml",
+            "wheel_radius",
+            false,
+        ),
+        ("assess-route", "", "", "not a folder", true),
+    ];
+    for (k, (command, from, to, named, onto_file)) in cases.into_iter().enumerate() {
+        let (base, ext) = if command == "assess" {
+            (site, "site")
+        } else {
+            (route, "route")
+        };
+        let input = d.join(format!("{ext}-{k}.yaml"));
+        std::fs::write(
+            &input,
+            if from.is_empty() {
+                base.to_string()
+            } else {
+                base.replace(from, to)
+            },
+        )
+        .unwrap();
+        let out = if onto_file {
+            a_file.clone()
+        } else {
+            d.join(format!("out-{k}"))
+        };
+        let start = Instant::now();
+        let run = voidtrack()
+            .arg(command)
+            .arg(&input)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        let took = start.elapsed();
+        let err = String::from_utf8_lossy(&run.stderr);
+        let what = format!("{command} with {to:?}");
+        assert_eq!(run.status.code(), Some(2), "{what}: {err}");
+        assert!(err.contains(named), "{what}: {err}");
+        // Well under a second alone; a margin for a loaded machine.
+        assert!(took < Duration::from_secs(3), "{what}: {took:?}");
+        eprintln!("{what}: refused in {took:?}");
+        if !onto_file {
+            assert!(!out.exists(), "{what}: wrote {}", out.display());
+        }
+    }
+    assert_eq!(std::fs::read_to_string(&a_file).unwrap(), "x");
 }

@@ -569,7 +569,7 @@ fn bad_standard_files() {
         "max: 6, window: &length -60 ft",
     ));
     assert!(
-        e.contains("rule_sets[0].rules[0].in_length.window") && e.contains("> 0"),
+        e.contains("rule_sets[0].rules[0].in_length.window") && e.contains("0.1 to 1000 m"),
         "{e}"
     );
     let e = err(&GOOD.replace("{max: 3, window: *length}", "{max: three, window: *length}"));
@@ -581,7 +581,7 @@ fn bad_standard_files() {
     );
     let e = err(&GOOD.replace("void_gap: 7 mm", "void_gap: -7 mm"));
     assert!(
-        e.contains("ineffective.void_gap") && e.contains("> 0"),
+        e.contains("ineffective.void_gap") && e.contains("0.1 to 50 mm"),
         "{e}"
     );
 }

@@ -612,9 +612,19 @@ fn gravity_stiffness_of_standing_and_hanging_bodies() {
             1e-12
         ));
     }
-    // a body standing too high is refused with the reason
-    let v = Vehicle::from_yaml(
+    // a CoG 30 m above rail is outside the documented range
+    let e = Vehicle::from_yaml(
         &yaml(-1.5).replace("cog: [0 m, 0 m, -1.5 m]", "cog: [0 m, 0 m, -30 m]"),
+        "t",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("bodies[0].cog[2]"), "{e}");
+    // a body standing too high on soft springs is refused with the reason:
+    // 2·0.1 MN/m·(0.8 m)² = 0.128 MN m/rad against w·h = 98.1 kN × 4.5 m
+    let v = Vehicle::from_yaml(
+        &yaml(-1.5)
+            .replace("cog: [0 m, 0 m, -1.5 m]", "cog: [0 m, 0 m, -6 m]")
+            .replace("stiffness: 1 MN/m", "stiffness: 0.1 MN/m"),
         "t",
     )
     .unwrap();
@@ -778,7 +788,7 @@ fn bad_files_are_refused_with_their_yaml_path() {
     );
     let e = bad("mass: 4500 kg", "mass: -4500 kg");
     assert_eq!(e.path, "bodies[1].mass");
-    assert!(e.message.contains("must be > 0"), "{e}");
+    assert!(e.message.contains("1 kg to 300 t"), "{e}");
     let e = bad("[bogie-1, wheelset-2]", "[bogie-3, wheelset-2]");
     assert_eq!(e.path, "elements[0].at[1].bodies[0]");
     assert!(e.message.contains("unknown body `bogie-3`"), "{e}");
@@ -794,7 +804,7 @@ fn bad_files_are_refused_with_their_yaml_path() {
     );
     let e = bad("clearance: 40 mm", "clearance: -40 mm");
     assert!(
-        e.path.ends_with(".clearance") && e.message.contains(">= 0"),
+        e.path.ends_with(".clearance") && e.message.contains("0 to 200 mm"),
         "{e}"
     );
     // the whole message names file, path and what is allowed

@@ -436,6 +436,44 @@ fn read_dir_sites(route: &Route) -> Result<Vec<ReadSite>, PipelineError> {
     Ok(sites)
 }
 
+/// The files the route's `defaults` name (standard, limits, track,
+/// vehicle), resolved and read before any site is read or written: a bad
+/// default is the route's error (exit 2), not every site's.
+fn check_defaults(route: &Route) -> Result<(), PipelineError> {
+    use crate::case::CaseError;
+    use crate::embedded::{Kind, resolve_in};
+    let base = Some(route.base_dir.as_path());
+    for (key, kind) in [
+        ("standard", Kind::Standard),
+        ("limits", Kind::Limits),
+        ("track", Kind::Track),
+        ("vehicle", Kind::Vehicle),
+    ] {
+        let Some(arg) = route.file.defaults.get(key).and_then(|v| v.as_str()) else {
+            continue;
+        };
+        if key == "vehicle" && arg.starts_with("load:") {
+            continue;
+        }
+        let src = resolve_in(kind, arg, base).map_err(|e| {
+            ConfigError::new(&route.origin, format!("defaults.{key}"), e.to_string())
+        })?;
+        match kind {
+            Kind::Standard => drop(crate::standards::Standard::load(&src)?),
+            Kind::Limits => drop(crate::verdict::Limits::load(&src)?),
+            Kind::Track => drop(crate::track::TrackParams::from_yaml(
+                &src.text,
+                &src.origin,
+            )?),
+            _ => drop(
+                crate::vehicle::Vehicle::from_yaml(&src.text, &src.origin)
+                    .map_err(CaseError::from)?,
+            ),
+        }
+    }
+    Ok(())
+}
+
 /// A measured gap above the route's `max_gap` (a site file's own CSV).
 fn check_gaps(route: &Route, site: &Site, sp: &SitePlan) -> Result<(), String> {
     let max = route.max_gap_mm();
@@ -455,6 +493,8 @@ fn check_gaps(route: &Route, site: &Site, sp: &SitePlan) -> Result<(), String> {
 /// Reads the route's sites (writing the CSV sites' files into `OUT/sites/`)
 /// and plans every site's cases into one plan.
 pub fn plan_route(route: &Route, out: &Path) -> Result<RoutePlan, PipelineError> {
+    super::stages::check_folder(out, "the route's outputs")?;
+    check_defaults(route)?;
     let read = if route.file.sites_dir.is_some() {
         read_dir_sites(route)?
     } else {

@@ -1,12 +1,19 @@
 //! The physical range of the numeric input fields, in one place: the
 //! documented range is the validation. Each parser checks its fields
 //! against these items ([`crate::config::Checker::range`]), and the
-//! README's table of input ranges is generated from [`ALL`] and checked
-//! against it by a test, so the two cannot drift apart.
+//! README's table of input ranges is generated from [`every`] and checked
+//! against it by a test, so the two cannot drift apart. The input files'
+//! fields have their own modules: [`vehicle`], [`track`], [`standard`]
+//! (standards and limits); [`every`] is all of them. A `*` in a field
+//! stands for any one name (`bodies[].inertia.*`), `[]` for any index.
 //!
 //! Bounds are inclusive and in SI units; `text` is how people read them.
 //! A value outside is an input error (exit 2) naming the file, the field
 //! and this range, never a run that ignores it or runs without end.
+
+pub mod standard;
+pub mod track;
+pub mod vehicle;
 
 /// The allowed range of one numeric input field.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -238,8 +245,9 @@ pub const HUNTING_SPEED: Range = Range {
     why: "a critical speed is searched between a lower and a higher speed",
 };
 
-/// Every range, in the order of the README's table.
-pub const ALL: [Range; 21] = [
+/// The ranges of cases, studies, sites and flags, in the order of the
+/// README's table.
+pub const ALL: &[Range] = &[
     SPEED,
     DT,
     DURATION,
@@ -255,7 +263,6 @@ pub const ALL: [Range; 21] = [
     INITIAL_OFFSET,
     FRICTION,
     MOVING_LOAD,
-    INCLINATION,
     LINE_SPEED,
     HUNTING_SPEED,
     WORK,
@@ -304,10 +311,19 @@ pub const DEFAULT_RECEPTANCE_WORK: f64 = 1e8;
 /// The default of [`WORK`].
 pub const DEFAULT_MAX_WORK: f64 = 1e10;
 
-/// The README's table of [`ALL`] (Markdown).
+/// Every range: [`ALL`], then the vehicle, track, standard and limits
+/// files'.
+pub fn every() -> impl Iterator<Item = &'static Range> {
+    ALL.iter()
+        .chain(vehicle::ALL)
+        .chain(track::ALL)
+        .chain(standard::ALL)
+}
+
+/// The README's table of [`every`] range (Markdown).
 pub fn table() -> String {
     let mut out = String::from("| field | in | allowed | why |\n|---|---|---|---|\n");
-    for r in ALL {
+    for r in every() {
         out.push_str(&format!(
             "| `{}` | {} | {} | {} |\n",
             r.field, r.input, r.text, r.why
@@ -322,7 +338,7 @@ mod tests {
 
     #[test]
     fn every_range_is_a_finite_interval_with_its_text() {
-        for r in ALL {
+        for r in every() {
             assert!(
                 r.min.is_finite() && r.max.is_finite() && r.min < r.max,
                 "{r:?}"
@@ -337,10 +353,10 @@ mod tests {
 
     #[test]
     fn the_readme_lists_exactly_these_ranges() {
-        let readme = include_str!("../README.md");
+        let readme = include_str!("../../README.md");
         assert!(
             readme.contains(&table()),
-            "README.md's table of input ranges differs from src/ranges.rs; put this table there:\n{}",
+            "README.md's table of input ranges differs from src/ranges/; put this table there:\n{}",
             table()
         );
     }

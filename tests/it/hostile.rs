@@ -790,6 +790,11 @@ fn every_numeric_field_of_every_shipped_file_is_refused_outside_its_range() {
         );
     }
     assert!(t0.elapsed() < Duration::from_secs(20), "{:?}", t0.elapsed());
+    eprintln!(
+        "{} mutated shipped files refused in-process in {:?}",
+        mutations.len(),
+        t0.elapsed()
+    );
 }
 
 /// The command and files that read a file of `kind` at `file` (written in

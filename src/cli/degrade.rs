@@ -1,16 +1,19 @@
 //! `voidtrack degrade`: the closed settlement loop of an inspected site.
 
 use super::Verdict;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use voidtrack::pipeline::degrade::setup::{Options, from_site};
+use voidtrack::pipeline::degrade::study::{self, Flags};
 use voidtrack::pipeline::degrade::{NextRestriction, Outcome, Traffic, output};
+use voidtrack::pipeline::plan::Study;
 use voidtrack::pipeline::site::Site;
 use voidtrack::units::Length;
 
 /// Arguments of `voidtrack degrade`.
 #[derive(clap::Args)]
 pub struct DegradeArgs {
-    /// An inspected site (YAML) or a built-in site name
+    /// An inspected site (YAML) or a built-in site name, or a study with a `degradation:` section
+    /// (the loop of each voided case, each in `OUT/<site>`)
     pub site: String,
     /// The traffic: a YAML file (`traffic: [{vehicle, mgt_per_year | passages_per_day}]`) or
     /// text such as "25 MGT/year of class91" (default: the site's vehicle at 20 MGT/year)
@@ -66,11 +69,9 @@ pub fn next_restriction(site: &Site, t: &str) -> anyhow::Result<NextRestriction>
     Ok(NextRestriction::of(&o))
 }
 
-/// Runs `voidtrack degrade`.
-pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
-    let site = Site::resolve(&a.site)?;
-    let traffic = a.traffic.as_deref().map(traffic).transpose()?;
-    let inc = match &a.max_increment {
+/// `--max-increment` in metres.
+fn max_increment(a: &DegradeArgs) -> anyhow::Result<Option<f64>> {
+    Ok(match &a.max_increment {
         Some(text) => {
             let l: Length = text
                 .replace("mm", " mm")
@@ -80,7 +81,65 @@ pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
             Some(l.0)
         }
         None => None,
-    };
+    })
+}
+
+/// The degradation loops of a study's voided cases (its `degradation:`
+/// section), written into `out/<site>`; one line per loop when `print`.
+pub fn run_study(
+    study: &Study,
+    flags: &Flags,
+    out: &Path,
+    print: bool,
+) -> anyhow::Result<Vec<Outcome>> {
+    if study.file.degradation.is_none() {
+        anyhow::bail!(
+            "{}: the study has no `degradation:` section (e.g. `degradation: {{years: 10}}`)",
+            study.origin
+        );
+    }
+    let started = std::time::Instant::now();
+    let done = study::run(study, flags, out, &mut |site, step, mgt| {
+        eprintln!(
+            "degrade {site}: step {step} at {mgt:.2} MGT ({:.1} s)",
+            started.elapsed().as_secs_f64()
+        );
+    })?;
+    for (s, o) in done.iter().filter(|_| print) {
+        say!(
+            "degradation of {} ({}): {} steps; tables and plot in {}",
+            s.case_name,
+            o.site,
+            o.steps,
+            out.join(&o.site).display()
+        );
+    }
+    Ok(done.into_iter().map(|(_, o)| o).collect())
+}
+
+/// Runs `voidtrack degrade`.
+pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
+    let traffic = a.traffic.as_deref().map(traffic).transpose()?;
+    let inc = max_increment(&a)?;
+    if let Some(study) = Study::from_argument(Path::new(&a.site))? {
+        let out = a
+            .out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(format!("degrade-{}", study.file.study)));
+        let flags = Flags {
+            traffic,
+            years: a.years,
+            law: a.law.clone(),
+            max_increment: inc,
+        };
+        let outcomes = run_study(&study, &flags, &out, !a.json)?;
+        if a.json {
+            let v = serde_json::json!({"study": study.file.study, "degradations": outcomes});
+            say!("{}", serde_json::to_string_pretty(&v)?);
+        }
+        return Ok(Verdict::Pass);
+    }
+    let site = Site::resolve(&a.site)?;
     let options = Options::merge(
         site.file.degradation.as_ref(),
         &site.origin,

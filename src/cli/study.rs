@@ -126,6 +126,14 @@ pub fn run(a: RunArgs) -> anyhow::Result<Verdict> {
             print_increases(r);
         }
     })?;
+    if study.file.degradation.is_some() {
+        super::degrade::run_study(
+            &study,
+            &Default::default(),
+            &paths.report.join("degradation"),
+            true,
+        )?;
+    }
     say!("done in {:.1} s", t0.elapsed().as_secs_f64());
     if outcome.reduced.none_ok() {
         anyhow::bail!("{}", outcome.reduced.none_ok_message());

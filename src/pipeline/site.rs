@@ -325,6 +325,7 @@ impl Site {
             matrix: vec![row],
             nominal_twins: true,
             traces: Vec::new(),
+            degradation: None,
         };
         let text = serde_yaml::to_string(&file).expect("a study serialises");
         let mut s = Study::parse(&text, &self.origin, self.base_dir.clone())?;

@@ -1553,3 +1553,27 @@ const HUNTING_COLUMNS: &[&str] = &[
     "decays",
     "stable",
 ];
+
+/// A study file may carry a `degradation:` section like a site's (issue
+/// 15), with the same fields; `degrade STUDY --json` prints `{study,
+/// degradations: [...]}`, each entry the fields of `degrade --json`
+/// (tests/it/degrade.rs runs it).
+#[test]
+fn a_study_accepts_the_degradation_section_of_a_site() {
+    let text = "study: s\ncase: {vehicle: class91}\nlayouts: [{name: one, pattern: V}]\n\
+                matrix: [{ballast_stiffness: 60 kN/mm, speed: 100 mph}]\n\
+                degradation:\n  traffic: [{vehicle: class91, mgt_per_year: 25}]\n  years: 10\n  \
+                law: varandas-2014\n  max_increment: 0.1 mm\n  case: {elements_per_bay: 4}\n";
+    let s = voidtrack::pipeline::plan::Study::parse(text, "s.yaml", None).unwrap();
+    let d = s.file.degradation.expect("the section");
+    assert_eq!(d.years, Some(10.0));
+    assert_eq!(d.law.as_deref(), Some("varandas-2014"));
+    let e = voidtrack::pipeline::plan::Study::parse(
+        &text.replace("  years: 10\n", "  horizon: 10\n"),
+        "s.yaml",
+        None,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("degradation") && e.contains("horizon"), "{e}");
+}

@@ -62,11 +62,13 @@ fn a_uniform_track_settles_uniformly_hangs_nothing_and_stays_flat() {
 #[test]
 fn for_a_small_first_step_the_closed_loop_is_the_law_on_the_first_passage() {
     // One force per rail: each passage is one cycle at each end, so the
-    // open loop is the law's closed form at the first passage's peaks
-    // (20 passages: on fresh ballast the Varandas law settles fast).
+    // open loop is the law's closed form at the first passage's peaks. The
+    // smallest step is one passage (taken as it is); a longer one is
+    // corrected with the forces of the passage at its end, which moved
+    // with the settlement (by 0.5 % after 20 passages on fresh ballast).
     let tonnes = 2.0 * 100e3 / 9.81 / 1e3;
-    let passages = 20u64;
-    let years = (passages as f64 + 1e-3) * tonnes / 1e6;
+    let passages = 1u64;
+    let years = passages as f64 * tonnes / 1e6;
     let o = degrade(ONE_VOID, 4.0, "varandas-2014", years, 1.0, 2.0);
     assert_eq!(o.steps, 1);
     let law = voidtrack::pipeline::degrade::Laws::shipped()
@@ -79,7 +81,7 @@ fn for_a_small_first_step_the_closed_loop_is_the_law_on_the_first_passage() {
             let expected = law.closed_form(r0.force[j][k], passages) * 1e-3;
             let got = r1.settlement[j][k] - r0.settlement[j][k];
             assert!(
-                (got - expected).abs() <= 2e-3 * expected.max(1e-9),
+                (got - expected).abs() <= 1e-9 * expected.max(1e-9),
                 "sleeper {j} rail {k}: {got} vs {expected}"
             );
         }
@@ -147,4 +149,141 @@ fn bad_degradation_inputs_are_named() {
     let (code, _, err) = cli(&["degrade", "small.yaml", "--law", "nope"], t.path());
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("sato-1995"), "{err}");
+}
+
+/// The tonnage (MGT) at which each sleeper of the one-void stretch first
+/// hangs 0.15 mm at rest, with the step bound `inc_mm`, over 0.003 MGT.
+fn tonnage_to_threshold(inc_mm: f64) -> Vec<(usize, f64)> {
+    let t = tempfile::tempdir().unwrap();
+    let standard =
+        voidtrack::embedded::built_in(voidtrack::embedded::Kind::Standard, "network-rail")
+            .unwrap()
+            .text
+            .replace("void_gap: 7 mm", "void_gap: 0.15 mm");
+    std::fs::write(t.path().join("thin.yaml"), standard).unwrap();
+    let text = site_text(ONE_VOID, 4.0).replace("standard: network-rail", "standard: thin.yaml");
+    let site = Site::parse(&text, "small.yaml", Some(t.path().to_path_buf())).unwrap();
+    let o = Options {
+        traffic: Some(Traffic::parse_text("20 MGT/year of load:100kN").unwrap()),
+        years: 0.003 / 20.0,
+        law: Some("varandas-2014".into()),
+        max_increment: inc_mm * 1e-3,
+        case: Default::default(),
+    };
+    let o = from_site(&site, &o).unwrap().run(&mut |_, _| {}).unwrap();
+    o.first_ineffective
+        .iter()
+        .filter(|f| f.mgt > 0.0)
+        .map(|f| (f.sleeper, f.mgt))
+        .collect()
+}
+
+#[test]
+fn halving_the_step_bound_moves_the_tonnage_to_the_void_threshold_by_less_than_2_percent() {
+    // The sleepers next to the void (8 and 10) come to hang as their
+    // ballast settles under the load the void sends them, after about 70
+    // and 90 passages. The loop converges at first order (the contact of
+    // the rest state changes as they lift off, which the corrector does
+    // not smooth): 0.1 -> 0.05 mm moves the dates by 1.8 and 2.2 %,
+    // 0.05 -> 0.025 mm by 0.9 and 1.5 %.
+    let coarse = tonnage_to_threshold(0.05);
+    let fine = tonnage_to_threshold(0.025);
+    let sleepers: Vec<usize> = coarse.iter().map(|c| c.0).collect();
+    assert_eq!(sleepers, [8, 10], "{coarse:?}");
+    assert_eq!(
+        fine.iter().map(|c| c.0).collect::<Vec<_>>(),
+        sleepers,
+        "{fine:?}"
+    );
+    for ((j, a), (_, b)) in coarse.iter().zip(&fine) {
+        let change = (a - b).abs() / b;
+        assert!(
+            change < 0.02,
+            "sleeper {j}: {a:.6} MGT at 0.05 mm, {b:.6} MGT at 0.025 mm ({:.1} %)",
+            100.0 * change
+        );
+    }
+}
+
+const SMALL_STUDY: &str = "study: small-study\nstandard: network-rail\n\
+    case: {vehicle: \"load:100kN\", track: ballasted-60e1, sleepers: 36, elements_per_bay: 4}\n\
+    gap: 4 mm\nlayouts:\n  - {name: one, pattern: V}\n\
+    matrix:\n  - {ballast_stiffness: 60 kN/mm, speed: 100 mph}\n\
+    degradation: {years: 0.2, max_increment: 1 mm, traffic: [{vehicle: \"load:100kN\", mgt_per_year: 1}]}\n";
+
+#[test]
+fn a_study_runs_the_loop_of_each_voided_case_as_that_case_s_site() {
+    use voidtrack::pipeline::degrade::study;
+    use voidtrack::pipeline::plan::Study;
+    let t = tempfile::tempdir().unwrap();
+    let s = Study::parse(SMALL_STUDY, "small-study.yaml", Some(t.path().into())).unwrap();
+    let sites = study::sites(&s).unwrap();
+    assert_eq!(sites.len(), 1, "one voided case");
+    let site = &sites[0].site;
+    assert_eq!(site.file.site, "small-study-one-1");
+    // The stretch keeps the case's void where the plan put it: three sound
+    // sleepers either side, centred on the section as a site's stretch.
+    let plan = s.plan().unwrap();
+    let v = plan.cases[1].layout.find('V').unwrap();
+    let l = &site.file.layout;
+    assert_eq!(l.replace('S', ""), "V");
+    assert!(l.find('V').unwrap() == 3 || l.rfind('S').unwrap() - l.find('V').unwrap() == 3);
+    assert_eq!((36 - l.len()) / 2 + l.find('V').unwrap(), v, "{l}");
+    // The loop is the site's: the same outcome as the equivalent site file.
+    let got = study::run(&s, &Default::default(), t.path(), &mut |_, _, _| {}).unwrap();
+    let same = Site::parse(
+        &format!(
+            "site: small-study-one-1\nline_speed: 100 mph\nvehicle: \"load:100kN\"\n\
+             track: ballasted-60e1\nballast_stiffness: 60 kN/mm\nlayout: {l}\ngap: 4 mm\n\
+             case: {{sleepers: 36, elements_per_bay: 4}}\n"
+        ),
+        "same.yaml",
+        None,
+    )
+    .unwrap();
+    let o = Options {
+        traffic: Some(Traffic::parse_text("1 MGT/year of load:100kN").unwrap()),
+        years: 0.2,
+        law: None,
+        max_increment: 1e-3,
+        case: Default::default(),
+    };
+    let expected = from_site(&same, &o).unwrap().run(&mut |_, _| {}).unwrap();
+    let (a, b) = (&got[0].1, &expected);
+    assert!(
+        a.steps > 1 && a.steps == b.steps,
+        "{} vs {}",
+        a.steps,
+        b.steps
+    );
+    assert_eq!(a.sleepers, b.sleepers);
+    assert_eq!(a.first_ineffective, b.first_ineffective);
+    assert!(t.path().join("small-study-one-1/degradation.csv").is_file());
+    // The CLI: `degrade STUDY --json`.
+    std::fs::write(t.path().join("small-study.yaml"), SMALL_STUDY).unwrap();
+    let (code, out, err) = cli(
+        &["degrade", "small-study.yaml", "--json", "--out", "d"],
+        t.path(),
+    );
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["study"], "small-study");
+    assert_eq!(j["degradations"][0]["site"], "small-study-one-1");
+    assert_eq!(j["degradations"][0]["steps"], a.steps);
+    assert!(t.path().join("d/small-study-one-1/degrade.json").is_file());
+    // `voidtrack run STUDY`: under the study's report folder.
+    let (code, _, err) = cli(
+        &["run", "small-study.yaml", "--out", "r", "--results", "res"],
+        t.path(),
+    );
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(
+            t.path()
+                .join("r/degradation/small-study-one-1/degrade.json"),
+        )
+        .unwrap(),
+    )
+    .unwrap();
+    assert_eq!(j["steps"], a.steps);
 }

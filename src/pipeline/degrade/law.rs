@@ -27,7 +27,7 @@
 //! ```
 //!
 //!   with `h(F)` the number of earlier cycles at this end with an amplitude
-//!   `≥ F` (the end keeps a histogram of its peak forces, 0.1 kN bins) and
+//!   `≥ F` (the end keeps the exact amplitude of every cycle) and
 //!   `γ` the settlement of the reference test (`N₀` cycles at `F₀`).
 //!   Under a constant force `u(N) = γ (F/F₀)^(α+1) S(N) / S(N₀)` with
 //!   `S(N) = Σ_{k=1..N} k^(−β)`: a load above all earlier ones settles as
@@ -37,7 +37,8 @@
 //! Varandas law `γ/M ∫_0^max F_j c(F) F^α Σ_{p=0..P−1} (h₀(F) + 1 +
 //! c(F) p)^(−β) dF`, `c(F)` the number of the passage's axles with a force
 //! `≥ F` (a passage's axles counted together): exact over the bands where
-//! `h₀` and `c` are constant (the bins and the axle forces), the sum over
+//! `h₀` and `c` are constant (between the amplitudes carried and the axle
+//! forces), the sum over
 //! `p` exact while `h₀ + 1 + c p < ` [`EXACT_RATIO`]` · c` and by the
 //! midpoint rule (`∫` over `[p − ½, p + ½]`, relative error below 2e-5 per
 //! term) beyond.
@@ -326,47 +327,56 @@ fn law(spec: LawSpec, origin: &str, i: usize) -> Result<Law, ConfigError> {
 pub struct EndHistory {
     /// Cycles carried.
     pub cycles: f64,
-    /// Cycles carried per force bin (0.1 kN, the bin's lower edge in N):
-    /// the Varandas law's history.
-    bins: BTreeMap<i64, f64>,
+    /// Cycles carried per amplitude (the exact peak force, N, keyed by its
+    /// bits: the order of positive floats): the Varandas law's history.
+    ///
+    /// The amplitudes are kept exactly, not in bins: under the law a band
+    /// of force above every earlier cycle settles as fresh ballast, about
+    /// `(h + 1)^β` (≈ 1900 at `h` = 10⁴, β 0.82) times faster per newton
+    /// than the bands below it, so rounding a slowly rising force up to a
+    /// 0.1 kN bin edge hid that band's settlement by an amount that grew
+    /// as the loop's steps got shorter: one of the two reasons why the
+    /// tonnage to a void threshold moved by 6 to 8 % at every halving of
+    /// the step bound instead of converging (the other, fractions of a
+    /// passage on young ballast, is the loop's: `run.rs`).
+    amplitudes: BTreeMap<u64, f64>,
 }
 
-/// The force bin width, N.
-const BIN: f64 = 100.0;
-
 impl EndHistory {
-    /// Cycles carried with a force `>= f` (by bins).
+    /// Cycles carried with a force `>= f`.
     pub fn cycles_at_least(&self, f: f64) -> f64 {
-        let b = (f / BIN).floor() as i64;
-        self.bins.range(b..).map(|(_, n)| n).sum()
+        self.amplitudes
+            .range(f.max(0.0).to_bits()..)
+            .map(|(_, n)| n)
+            .sum()
     }
 
     /// The bands of `[0, top)` over which `h(F)` is constant, with its
-    /// value: `(from, to, h)` in ascending order, split at the upper edge
-    /// of each occupied bin and at `cuts`.
+    /// value: `(from, to, h)` in ascending order, split at each amplitude
+    /// carried and at `cuts`.
     fn bands(&self, top: f64, cuts: &[f64]) -> Vec<(f64, f64, f64)> {
         let mut edges: Vec<f64> = self
-            .bins
+            .amplitudes
             .keys()
-            .map(|&b| (b + 1) as f64 * BIN)
+            .map(|&b| f64::from_bits(b))
             .chain(cuts.iter().copied())
             .filter(|&e| e > 0.0 && e < top)
             .collect();
         edges.push(top);
         edges.sort_by(f64::total_cmp);
         edges.dedup();
-        let total: f64 = self.bins.values().sum();
+        let total: f64 = self.amplitudes.values().sum();
         let mut below = 0.0;
-        let mut bins = self.bins.iter().peekable();
+        let mut amps = self.amplitudes.iter().peekable();
         let mut from = 0.0;
         let mut out = Vec::with_capacity(edges.len());
         for to in edges {
-            // Cycles in the bins wholly below this band.
-            let b = (from / BIN).floor() as i64;
-            while let Some(&(&k, &n)) = bins.peek() {
-                if k < b {
+            // Cycles with an amplitude below the band's top (so below the
+            // whole band: every amplitude is an edge).
+            while let Some(&(&k, &n)) = amps.peek() {
+                if f64::from_bits(k) < to {
                     below += n;
-                    bins.next();
+                    amps.next();
                 } else {
                     break;
                 }
@@ -381,7 +391,7 @@ impl EndHistory {
     pub fn add(&mut self, forces: &[f64], passages: f64) {
         self.cycles += passages * forces.len() as f64;
         for &f in forces {
-            *self.bins.entry((f / BIN).floor() as i64).or_default() += passages;
+            *self.amplitudes.entry(f.max(0.0).to_bits()).or_default() += passages;
         }
     }
 }
@@ -562,14 +572,14 @@ mod tests {
         let after_light = v.increment(&light, &[60e3], 1.0);
         let fresh = v.increment(&EndHistory::default(), &[60e3], 1.0);
         assert!(after_heavy < 0.1 * fresh, "{after_heavy} vs {fresh}");
-        // After the 40 kN cycles (their bin ends at 40.1 kN) the band above
-        // settles as on fresh ballast, the band below as after 10 000
-        // cycles: the integral over the load histogram.
+        // After the 40 kN cycles the band above settles as on fresh
+        // ballast, the band below as after 10 000 cycles: the integral over
+        // the load histogram.
         let Kind::Varandas { s_ref, .. } = v.kind else {
             panic!("a Varandas law")
         };
         let band = |a: f64, b: f64| (b / 50.0f64).powf(1.6) - (a / 50.0f64).powf(1.6);
-        let expected = 10.0 / s_ref * (band(40.1, 60.0) + band(0.0, 40.1) * 10_001f64.powf(-0.82));
+        let expected = 10.0 / s_ref * (band(40.0, 60.0) + band(0.0, 40.0) * 10_001f64.powf(-0.82));
         assert!(
             (after_light - expected).abs() < 1e-9 * expected,
             "{after_light} vs {expected}"

@@ -27,9 +27,23 @@
 //! Nielsen & Li's: what changes the forces is the differential settlement
 //! (a uniform settlement changes no gap and no force), so bounding it keeps
 //! the forces of a step valid over it while a uniform consolidation does
-//! not cost steps. Within a step the forces are those at its start
-//! (explicit Euler in tonnage); with several vehicles each vehicle's
-//! increment is taken from the history at the step's start.
+//! not cost steps.
+//!
+//! Each step is a predictor–corrector in tonnage (PEC): the predictor
+//! takes the step with the forces at its start held (each vehicle's
+//! increment from the history at the step's start); the passage at the
+//! predicted state gives the forces at its end; the corrector takes the
+//! step again from its start with each axle's force linear in tonnage
+//! between the two, in four blocks at their midpoint forces (each block on
+//! the history the blocks before it left), and its state is the step's.
+//! The passage at the predicted end is the next step's start, so a step
+//! still costs one passage per vehicle; the forces recorded with a state
+//! are those of the predicted state (they differ by the corrector's change
+//! of the gaps). A step of a single passage (the shortest step, taken on
+//! fresh ballast where one passage settles by more than the bound) is
+//! applied as it is: that passage's forces are those of its one cycle. The
+//! tonnage at the void threshold is interpolated over the corrector's
+//! inner block states as well as the step states.
 //!
 //! The loop stops at the horizon. The dates ([`Outcome`]), each by linear
 //! interpolation in tonnage between the two step states that bracket it:
@@ -71,6 +85,7 @@ pub mod passage;
 pub mod rest;
 mod run;
 pub mod setup;
+pub mod study;
 pub mod traffic;
 
 pub use law::{Law, Laws};
@@ -184,6 +199,11 @@ pub struct StepRecord {
     pub limits: Vec<(String, f64, f64, &'static str)>,
     /// Settlement of every sleeper end of the section, m.
     pub all_settlement: Vec<[f64; 2]>,
+    /// The rest gaps per stretch sleeper within the step that ends at this
+    /// state, at the ends of the corrector's inner blocks: `(mgt, gaps)`
+    /// (empty after a step of one passage). The tonnage at the void
+    /// threshold is interpolated over them.
+    pub inner: Vec<(f64, Vec<[f64; 2]>)>,
 }
 
 /// One sleeper at the horizon.

@@ -16,16 +16,21 @@ use crate::report::plot::{Chart, Line, Series, colour, svg};
 use polars::prelude::*;
 use std::path::Path;
 
-/// The tonnage at which `v` first reaches `limit` (`v[k] >= limit`),
-/// linear between the records; `None` when it does not.
-fn crossing(records: &[StepRecord], v: &[f64], limit: f64) -> Option<f64> {
+/// The tonnage at which `v` (at tonnages `t`) first reaches `limit`
+/// (`v[k] >= limit`), linear between the points; `None` when it does not.
+fn crossing(t: &[f64], v: &[f64], limit: f64) -> Option<f64> {
     let k = v.iter().position(|&x| x >= limit)?;
     if k == 0 {
         return Some(0.0);
     }
     let (a, b) = (v[k - 1], v[k]);
-    let (ta, tb) = (records[k - 1].mgt, records[k].mgt);
+    let (ta, tb) = (t[k - 1], t[k]);
     Some(ta + (limit - a) / (b - a) * (tb - ta))
+}
+
+/// The tonnage of each record, MGT.
+fn tonnages(records: &[StepRecord]) -> Vec<f64> {
+    records.iter().map(|r| r.mgt).collect()
 }
 
 fn event(d: &Degradation, mgt: f64, reason: String) -> Event {
@@ -44,13 +49,22 @@ pub(super) fn outcome(d: &Degradation, records: Vec<StepRecord>) -> Result<Outco
     let len = d.stretch.len();
     let gap = |r: &StepRecord, j: usize| r.gaps[j][0].max(r.gaps[j][1]);
     // (a) each sleeper at the void threshold (or marked ineffective).
+    // Over the records and the corrector's inner states between them.
     let mut crossings = vec![None; len];
     for (j, c) in crossings.iter_mut().enumerate() {
-        let g: Vec<f64> = records.iter().map(|r| gap(r, j)).collect();
+        let (mut t, mut g) = (Vec::new(), Vec::new());
+        for r in &records {
+            for (at, gaps) in &r.inner {
+                t.push(*at);
+                g.push(gaps[j][0].max(gaps[j][1]));
+            }
+            t.push(r.mgt);
+            g.push(gap(r, j));
+        }
         *c = if d.stretch.sleepers()[j].marked_ineffective {
             Some(0.0)
         } else {
-            crossing(&records, &g, threshold)
+            crossing(&t, &g, threshold)
         };
     }
     let first_ineffective = crossings
@@ -84,7 +98,7 @@ pub(super) fn outcome(d: &Degradation, records: Vec<StepRecord>) -> Result<Outco
     let mut limit_exceeded: Option<Event> = None;
     for (i, (id, _, max, unit)) in records[0].limits.iter().enumerate() {
         let v: Vec<f64> = records.iter().map(|r| r.limits[i].1).collect();
-        if let Some(mgt) = crossing(&records, &v, *max * (1.0 + 1e-12))
+        if let Some(mgt) = crossing(&tonnages(&records), &v, *max * (1.0 + 1e-12))
             && limit_exceeded.as_ref().is_none_or(|e| mgt < e.mgt)
         {
             let k = v.iter().position(|&x| x > *max).unwrap_or(0);
@@ -100,7 +114,7 @@ pub(super) fn outcome(d: &Degradation, records: Vec<StepRecord>) -> Result<Outco
     }
     // (d) the longitudinal level.
     let lv: Vec<f64> = records.iter().map(|r| r.level * 1e3).collect();
-    let level_alert = crossing(&records, &lv, alert.alert_mm).map(|mgt| {
+    let level_alert = crossing(&tonnages(&records), &lv, alert.alert_mm).map(|mgt| {
         event(
             d,
             mgt,

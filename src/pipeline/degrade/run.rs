@@ -13,11 +13,16 @@ use crate::units::Length;
 /// the horizon).
 pub const MAX_STEPS: usize = 2000;
 
+/// Steps shorter than this many passages of the lightest vehicle are
+/// whole passages.
+const WHOLE_BELOW: f64 = 1000.0;
+
 /// Bisection iterations for the step length.
 const BISECTIONS: usize = 48;
 
 /// The state of the site: settlement and history per sleeper end of the
 /// flexible section.
+#[derive(Clone)]
 pub(super) struct State {
     /// Ballast surface settlement, m, `[sleeper][rail]`.
     pub s: Vec<[f64; 2]>,
@@ -37,15 +42,28 @@ pub(super) fn run_loop(
     };
     initial_settlement(&d.beam, &d.stretch, d.offset, &mut st.s);
     let horizon = d.years * d.traffic.mgt_per_year();
+    let (off, len) = (d.offset, d.stretch.len());
     let mut mgt = 0.0;
     let mut records = Vec::new();
+    let mut pending: Option<Pending> = None;
     loop {
         let (gaps, line) = rest_state(&d.beam, &st.s);
         let mut passages = Vec::with_capacity(d.runners.len());
         for (_, r) in d.runners.iter_mut() {
             passages.push(r.passage(&gaps, &line)?);
         }
-        records.push(record(d, &st, &gaps, &line, &passages, mgt)?);
+        let peaks: Vec<&Peaks> = passages.iter().map(|p| &p.peaks).collect();
+        let mut inner = Vec::new();
+        let (gaps, line) = match pending.take() {
+            Some(p) => {
+                let c = correct(&d.law, &d.beam, p, &peaks, (off, len));
+                st = c.0;
+                inner = c.1;
+                rest_state(&d.beam, &st.s)
+            }
+            None => (gaps, line),
+        };
+        records.push(record(d, &st, &gaps, &line, &passages, mgt, inner)?);
         progress(records.len() - 1, mgt);
         let remaining = horizon - mgt;
         if remaining <= horizon * 1e-12 {
@@ -58,7 +76,6 @@ pub(super) fn run_loop(
                 bound_mm: d.max_increment * 1e3,
             });
         }
-        let peaks: Vec<&Passage> = passages.iter().collect();
         let streams: Vec<&Stream> = d.runners.iter().map(|r| &r.0).collect();
         let step = step_length(
             &d.law,
@@ -70,21 +87,131 @@ pub(super) fn run_loop(
             d.max_increment,
         );
         let per = passages_in(&streams, d.traffic.mgt_per_year(), step);
-        let inc = increments(&d.law, &st, &peaks, &per);
-        for i in 0..n {
-            for r in 0..2 {
-                st.s[i][r] += inc[i][r];
-                for (v, p) in peaks.iter().enumerate() {
-                    st.h[i][r].add(&p.peaks[i][r], per[v]);
-                }
-            }
+        if step > one_passage(&streams) * (1.0 + 1e-9) {
+            pending = Some(Pending {
+                base: st.clone(),
+                start: peaks.iter().map(|&p| p.clone()).collect(),
+                per: per.clone(),
+                mgt,
+                step,
+                one: one_passage(&streams),
+            });
         }
+        apply(&d.law, &mut st, &peaks, &per);
         mgt += step;
         if remaining - step <= horizon * 1e-12 {
             mgt = horizon;
         }
     }
     Ok(records)
+}
+
+/// The peak ballast force of each axle per section sleeper and rail (a
+/// [`Passage`]'s `peaks`).
+type Peaks = Vec<[Vec<f64>; 2]>;
+
+/// The corrector's blocks per step.
+pub const BLOCKS: usize = 4;
+
+/// A step the predictor took, waiting for the passage at its end.
+struct Pending {
+    /// The state at its start.
+    base: State,
+    /// The forces at its start, per vehicle.
+    start: Vec<Peaks>,
+    /// Passages of each vehicle over the step.
+    per: Vec<f64>,
+    /// Tonnage at its start, MGT.
+    mgt: f64,
+    /// Its tonnage, MGT.
+    step: f64,
+    /// One passage of the lightest vehicle, MGT.
+    one: f64,
+}
+
+/// Adds the settlement and the cycles of `per` passages of each vehicle
+/// with the forces `peaks` held.
+fn apply(law: &Law, st: &mut State, peaks: &[&Peaks], per: &[f64]) {
+    let inc = increments(law, st, peaks, per);
+    for (i, inc) in inc.iter().enumerate() {
+        for r in 0..2 {
+            st.s[i][r] += inc[r];
+            for (v, p) in peaks.iter().enumerate() {
+                st.h[i][r].add(&p[i][r], per[v]);
+            }
+        }
+    }
+}
+
+/// The corrector: the step again from its start, with each axle's force
+/// linear in tonnage from the passage at the start to the passage at the
+/// predicted end, in [`BLOCKS`] blocks at their midpoint forces (the
+/// history of each block is that of the blocks before it). Returns the
+/// state at the end and the rest gaps over the stretch (`range`: first
+/// sleeper, length) at the inner block ends, with their tonnage.
+fn correct(
+    law: &Law,
+    beam: &Beam,
+    p: Pending,
+    end: &[&Peaks],
+    (off, len): (usize, usize),
+) -> (State, Vec<(f64, Vec<[f64; 2]>)>) {
+    let mut st = p.base;
+    // The block edges as fractions of the step: whole passages of the
+    // lightest vehicle while the step is short (see step_length).
+    let units = p.step / p.one;
+    let mut edges: Vec<f64> = (0..=BLOCKS)
+        .map(|m| {
+            let f = m as f64 / BLOCKS as f64;
+            if m == BLOCKS {
+                1.0
+            } else if units < WHOLE_BELOW {
+                (f * units).round() / units
+            } else {
+                f
+            }
+        })
+        .collect();
+    edges.dedup();
+    let mut inner = Vec::with_capacity(BLOCKS - 1);
+    for (m, w) in edges.windows(2).enumerate() {
+        let theta = 0.5 * (w[0] + w[1]);
+        let per: Vec<f64> = p.per.iter().map(|n| n * (w[1] - w[0])).collect();
+        let mid: Vec<Peaks> = p
+            .start
+            .iter()
+            .zip(end)
+            .map(|(a, b)| {
+                a.iter()
+                    .zip(b.iter())
+                    .map(|(a, b)| {
+                        [0, 1].map(|r| {
+                            a[r].iter()
+                                .zip(&b[r])
+                                .map(|(x, y)| x + theta * (y - x))
+                                .collect()
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let refs: Vec<&Peaks> = mid.iter().collect();
+        apply(law, &mut st, &refs, &per);
+        if m + 2 < edges.len() {
+            let (gaps, _) = rest_state(beam, &st.s);
+            let at = p.mgt + p.step * w[1];
+            inner.push((at, gaps[off..off + len].to_vec()));
+        }
+    }
+    (st, inner)
+}
+
+/// The tonnage of one passage of the lightest vehicle of the mix, MGT.
+fn one_passage(streams: &[&Stream]) -> f64 {
+    streams
+        .iter()
+        .map(|s| s.tonnes / 1e6)
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The settlement that reproduces the measured gaps at rest: the measured
@@ -153,9 +280,9 @@ fn passages_in(streams: &[&Stream], mgt_per_year: f64, mgt: f64) -> Vec<f64> {
 /// at each monitored end from the forces of its passage; every end outside
 /// the monitored zone settles as the median monitored end (the track
 /// beyond the site settles as its typical sleeper).
-fn increments(law: &Law, st: &State, p: &[&Passage], passages: &[f64]) -> Vec<[f64; 2]> {
+fn increments(law: &Law, st: &State, p: &[&Peaks], passages: &[f64]) -> Vec<[f64; 2]> {
     let n = st.s.len();
-    let monitored = |i: usize| p[0].peaks[i][0].len() + p[0].peaks[i][1].len() > 0;
+    let monitored = |i: usize| p[0][i][0].len() + p[0][i][1].len() > 0;
     let mut inc = vec![[0.0; 2]; n];
     let mut values = Vec::new();
     for i in (0..n).filter(|&i| monitored(i)) {
@@ -163,7 +290,7 @@ fn increments(law: &Law, st: &State, p: &[&Passage], passages: &[f64]) -> Vec<[f
             let mm: f64 = p
                 .iter()
                 .zip(passages)
-                .map(|(q, &np)| law.increment(&st.h[i][r], &q.peaks[i][r], np))
+                .map(|(q, &np)| law.increment(&st.h[i][r], &q[i][r], np))
                 .sum();
             inc[i][r] = mm * 1e-3;
             values.push(inc[i][r]);
@@ -190,7 +317,7 @@ fn differential(inc: &[[f64; 2]]) -> f64 {
 fn step_length(
     law: &Law,
     st: &State,
-    p: &[&Passage],
+    p: &[&Peaks],
     streams: &[&Stream],
     mgt_per_year: f64,
     remaining: f64,
@@ -216,12 +343,18 @@ fn step_length(
             hi = mid;
         }
     }
-    // A step of at least one passage of the mix.
-    let one = streams
-        .iter()
-        .map(|s| s.tonnes / 1e6)
-        .fold(f64::INFINITY, f64::min);
-    lo.max(one).min(remaining)
+    // A step of at least one passage of the mix, and of whole passages
+    // while it is short: the laws count cycles, and a fraction of a
+    // passage on young ballast (where the n-th cycle settles as n^-0.82
+    // under the Varandas law) would shift every later cycle's count by a
+    // different fraction for each bound.
+    let one = one_passage(streams);
+    let step = if lo < WHOLE_BELOW * one {
+        (lo / one).floor().max(1.0) * one
+    } else {
+        lo
+    };
+    step.min(remaining)
 }
 
 /// What a step keeps of the state at its start.
@@ -232,6 +365,7 @@ fn record(
     line: &[[f64; 2]],
     passages: &[Passage],
     mgt: f64,
+    inner: Vec<(f64, Vec<[f64; 2]>)>,
 ) -> Result<StepRecord, DegradeError> {
     let off = d.offset;
     let len = d.stretch.len();
@@ -303,5 +437,6 @@ fn record(
             .join("; "),
         limits,
         all_settlement: st.s.clone(),
+        inner,
     })
 }

@@ -97,6 +97,10 @@ pub struct StudyFile {
     /// all cases together (every case must keep its histories).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub traces: Vec<TraceSpec>,
+    /// The degradation loop of each voided case (`voidtrack run`, `voidtrack
+    /// degrade STUDY`; crate::pipeline::degrade::study).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub degradation: Option<crate::pipeline::degrade::setup::Section>,
 }
 
 /// The columns of a case's `wheels.parquet` a trace may name.

@@ -203,8 +203,12 @@ pub struct StepRecord {
     /// state, at the ends of the corrector's inner blocks: `(mgt, gaps)`
     /// (empty after a step of one passage). The tonnage at the void
     /// threshold is interpolated over them.
-    pub inner: Vec<(f64, Vec<[f64; 2]>)>,
+    pub inner: Inner,
 }
+
+/// States within a step: `(mgt, rest gaps per stretch sleeper [left,
+/// right])`.
+pub type Inner = Vec<(f64, Vec<[f64; 2]>)>;
 
 /// One sleeper at the horizon.
 #[derive(Clone, Debug, PartialEq, Serialize)]

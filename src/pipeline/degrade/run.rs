@@ -5,7 +5,7 @@ use super::level::deviation;
 use super::passage::Passage;
 use super::rest::Beam;
 use super::traffic::Stream;
-use super::{Degradation, DegradeError, StepRecord};
+use super::{Degradation, DegradeError, Inner, StepRecord};
 use crate::standards::{Context, Layout, Sleeper};
 use crate::units::Length;
 
@@ -155,7 +155,7 @@ fn correct(
     p: Pending,
     end: &[&Peaks],
     (off, len): (usize, usize),
-) -> (State, Vec<(f64, Vec<[f64; 2]>)>) {
+) -> (State, Inner) {
     let mut st = p.base;
     // The block edges as fractions of the step: whole passages of the
     // lightest vehicle while the step is short (see step_length).
@@ -365,7 +365,7 @@ fn record(
     line: &[[f64; 2]],
     passages: &[Passage],
     mgt: f64,
-    inner: Vec<(f64, Vec<[f64; 2]>)>,
+    inner: Inner,
 ) -> Result<StepRecord, DegradeError> {
     let off = d.offset;
     let len = d.stretch.len();

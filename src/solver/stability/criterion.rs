@@ -77,7 +77,7 @@ const F_STEP: f64 = 0.1;
 /// The frequency (Hz) of the oscillation in `signal` (sampled every `dt`
 /// s): the peak of its periodogram `|Σ wₖ (xₖ − x̄) e^{−iωk dt}|²` (`w` a
 /// Hann window, which keeps the leakage of a strong slow component off
-/// the band searched) over a grid of [`F_STEP`] from [`F_MIN`] to
+/// the band searched) over a grid of 0.1 Hz from [`F_MIN`] to
 /// [`F_MAX`] (or 0.45 of the sampling rate), refined by a parabola
 /// through the peak and its two neighbours. `None` when the signal is
 /// constant, shorter than one period of [`F_MIN`], or its spectrum peaks

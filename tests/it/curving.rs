@@ -403,7 +403,7 @@ fn the_derailment_quotient_is_the_en14363_two_metre_sliding_mean() {
 
 /// The full method's maxima converge as the time step is halved (the
 /// seed's 800 m curve at 100 mph on 60 kN/mm): every maximum within 1 %
-/// between 0.1 and 0.05 ms (0.24 % measured). Until the rail's velocity
+/// between 0.1 and 0.05 ms (0.23 % measured). Until the rail's velocity
 /// under a wheel was taken as the rate of the same displacement at both
 /// ends of a step (its local compliance under the wheel's load included,
 /// `newton::fixed`), the compliant part entered the creepages as a

@@ -487,18 +487,18 @@ impl<'a> FullMethod<'a> {
         let mut out = Vec::with_capacity(self.wheels.len());
         for (c, &(w, rail)) in self.wheels.iter().enumerate() {
             let s = xv + self.vehicle.wheelsets[w].x;
-            let irr_z = self
+            // The vertical level is measured from the vehicle's datum.
+            let mut irr_z = self
                 .spec
                 .irregularity
                 .as_ref()
                 .map_or((0.0, 0.0), |i| i.at(rail, s));
+            irr_z.0 -= self.datum[c];
             let irr_y = self
                 .options
                 .lateral_irregularity
                 .as_ref()
                 .map_or((0.0, 0.0), |i| i.at(rail, s));
-            let mut irr_z = irr_z;
-            irr_z.0 -= self.datum[c];
             let (channel, point) = match self.track {
                 TrackRef::Flexible(m) => {
                     let (x0, x1) = m.rail_range();

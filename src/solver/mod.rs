@@ -33,6 +33,7 @@
 //! - [`curve`]: plan and cant geometry of the track;
 //! - [`irregularity`]: synthetic rail irregularities from the FRA spectra;
 //! - [`moving_track`]: the seed's standard moving-track model;
+//! - `support`: the continuation's moving mass under a wheel beyond the section;
 //! - [`stability`]: the critical (hunting) speed and equivalent conicity.
 
 pub(crate) mod condense;
@@ -50,6 +51,7 @@ pub mod scheme;
 pub mod stability;
 pub mod state;
 pub mod stats;
+pub(crate) mod support;
 pub mod vehicle;
 pub mod vertical;
 

@@ -1,6 +1,6 @@
-//! The track beyond the flexible section, statically: a rail on a
-//! continuous (Winkler) foundation with the static stiffness of the
-//! discrete supports.
+//! The track beyond the flexible section: a rail on a continuous
+//! (Winkler) foundation equivalent to the discrete supports, statically
+//! exact and dynamically with the mass and damping that move with it.
 //!
 //! The flexible section ends one bay beyond its first and last sleepers.
 //! Pinned there (the seed's choice, section 5), the rail is held at zero
@@ -60,34 +60,53 @@
 //!    and the infinite track's compliance `β/(2k)` under its own force,
 //!    which the continuation reaches there to 1e-4.
 //!
-//! The continuation is static (massless, undamped), in the vertical plane
-//! only: the rails stay pinned laterally and in roll at the section's ends,
-//! and beyond them the full method's wheels run on rails that are rigid
-//! laterally and in roll (a wheel's lateral force there is taken by the
-//! rigid rail, as with pinned ends). The full method uses the vertical
-//! continuation as the vertical method does, with the vehicle's vertical
-//! datum at the far track's static depth under it (`q = 0` is the vehicle
-//! at rest on the track it starts on). Measured in full mode (class 91 on
-//! the 1200 m curve with 150 mm cant at 201 km/h, 100 kN/mm): the largest
-//! wheel force anywhere falls from 3.0 times the zone's (476 kN at the
-//! exit, pinned) to 1.10 times, the largest lateral wheel force from 106
-//! to 43 kN (zone 34.5 kN), and the peak pad and ballast forces change by
-//! at most 0.2 % from one sleeper to the next in the zone.
-//! Measured on sound track (class 91, 100 kN/mm, 201 km/h, the seed-tangent
-//! case with the largest transient; `tests/it/transitions.rs`): the largest
-//! change of a sleeper's peak pad or ballast force from one sleeper to the
-//! next in the monitored zone falls from 4.3 % (pinned) to 1.0 %, and the
-//! largest wheel force anywhere in the run from 2.4 to 1.09 times the
-//! zone's largest (just beyond the exit, where the wheels leave the
-//! section's dynamic track for its static continuation); a load over the
-//! first sleeper deflects the rail 2.4 % more than one mid-section (15 %
-//! less when pinned). A Guyan-condensed mass of the continuation at its
-//! end made the transients no smaller.
+//! Three things make it the section's continuation and not merely a
+//! spring:
+//!
+//! - **its foundation is the section's equivalent** ([`continuation`]):
+//!   the modulus whose infinite beam has the discrete section's mean
+//!   compliance under a wheel, not the seats' stiffness smeared over the
+//!   spacing (7.6 % stiffer: a step of 0.06 mm in the level under a
+//!   wheel at the end);
+//! - **the half bay between the end node and the last sleeper** carries
+//!   that foundation on the section's own rail elements (a consistent
+//!   `∫ N Nᵀ dx`), not as a spring lumped at the end node, which left the
+//!   end bay 7 % softer than the section's;
+//! - **the end has the continuation's mass and damping** condensed on its
+//!   static modes ([`add_elastic_ends`]), and a wheel beyond the end rides
+//!   on the continuation's moving mass (`solver::support`), so that a wheel leaving the section's dynamic
+//!   track does not ring on a massless, undamped spring.
+//!
+//! The continuation is in the vertical plane only: the rails stay pinned
+//! laterally and in roll at the section's ends, and beyond them the full
+//! method's wheels run on rails that are rigid laterally and in roll (a
+//! wheel's lateral force there is taken by the rigid rail, as with pinned
+//! ends). The full method uses the vertical continuation as the vertical
+//! method does, with the vehicle's vertical datum at the far track's static depth under
+//! it (`q = 0` is the vehicle at rest on the track it starts on).
+//!
+//! Measured (`tests/it/transitions.rs`), class 91 at 201 km/h on sound
+//! 100 kN/mm track, the largest wheel force anywhere in the run against
+//! the monitored zone's largest:
+//!
+//! | | pinned | smeared, massless | now |
+//! |---|---|---|---|
+//! | vertical, tangent | 2.4 | 1.087 (just beyond the exit) | 1.029 (entry, over the first sleeper) |
+//! | full, 1200 m curve, 150 mm cant | 3.0 | 1.10 | 1.019 |
+//! | full, lateral wheel force | 3.0 | 1.25 | 1.16 |
+//!
+//! The zone's largest wheel force is itself 5–6 % over the static load
+//! (the sleeper-passing ripple). The peak pad and ballast forces change by
+//! at most 1.0 % from one sleeper to the next in the zone (4.3 % pinned);
+//! a load over the first sleeper deflects the rail 0.3 % less than one
+//! mid-section (15 % less pinned); a slow load far out on the continuation
+//! is at the section's mean level within 0.01 %.
 
-use super::model::{RailDof, TrackModel};
+use super::beam::PlanarBeam;
+use super::model::{RailDof, TrackError, TrackModel, TrackOptions};
 use super::params::TrackParams;
 use crate::frame::{GRAVITY, Rail};
-use crate::sparse::Triplets;
+use crate::sparse::{SpdFactor, Triplets};
 
 /// The static Winkler continuation of one rail in its vertical plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,6 +119,12 @@ pub struct Winkler {
     pub self_weight_deflection: f64,
     /// Sleeper spacing, m.
     pub spacing: f64,
+    /// The track's mass per length of one rail as a wheel's slow motion
+    /// moves it (the rail's, and the sleeper's half moving with the pad and
+    /// ballast in series), kg/m ([`Winkler::moving_mass`]).
+    pub mass: f64,
+    /// The support's damping per length of one rail likewise, N·s/m².
+    pub damping: f64,
 }
 
 impl Winkler {
@@ -171,6 +196,29 @@ impl Winkler {
         let c = b / (2.0 * k) * (1.0 + e * (t.cos() - t.sin() - 2.0));
         let rate = 4.0 * b * b / k * e * (b * a).sin().powi(2);
         (c, rate)
+    }
+
+    /// `∫₀^∞ n nᵀ da` of the end's static modes ([`Winkler::shape`]):
+    /// `[[3/(4β), 1/(4β²)], [1/(4β²), 1/(8β³)]]`, the consistent mass and
+    /// damping of the continuation per unit `m'`, `c'` at its end.
+    pub fn mode_integrals(&self) -> [[f64; 2]; 2] {
+        let b = self.beta();
+        [
+            [0.75 / b, 0.25 / (b * b)],
+            [0.25 / (b * b), 0.125 / (b * b * b)],
+        ]
+    }
+
+    /// The mass and damping that move with the rail under a wheel on the
+    /// infinite track, `(1.5 m'/β, 1.5 c'/β)` (kg, N·s/m): Rayleigh's
+    /// single mode, the static influence line `φ = G(x)/G(0)` as the shape,
+    /// `∫ φ² dx = 1.5/β`. They are also the low-frequency expansion of the
+    /// point receptance of the beam on a Kelvin foundation of mass `m'` per
+    /// length: `1/α(ω) = 8EIλ³`, `λ⁴ = (k + iωc' − ω²m')/4EI`, gives
+    /// `1/α ≈ 2k/β + iω (3/2) c'/β − ω² (3/2) m'/β`.
+    pub fn moving_mass(&self) -> (f64, f64) {
+        let f = 1.5 / self.beta();
+        (f * self.mass, f * self.damping)
     }
 
     /// The clamped beam's deflection at `a` under the continuing track's
@@ -308,33 +356,114 @@ impl TrackModel {
     }
 }
 
-/// The static continuation of the track beyond the section's ends
-/// ([`super::continuation`]): the pad and the ballast (`kb` per sleeper
-/// end) in series per rail seat, smeared over the spacing; the far-field
-/// deflection of the rail under the rail's weight (through pad and
-/// ballast) and half the sleeper's (through the ballast).
-pub(super) fn continuation(params: &TrackParams, kb: f64, ei: f64) -> Winkler {
+/// The continuation of the track beyond the section's ends
+/// ([`super::continuation`]). Its foundation modulus is the equivalent
+/// of the discrete section's: the modulus `k` whose infinite beam has the
+/// section's mean compliance under a wheel, `β/(2k) = ḡ`
+/// ([`section_compliance`]), `k = ((4EI)^(−¼) / 2ḡ)^(4/3)`. Smearing the
+/// pad and ballast in series per rail seat over the spacing instead
+/// (`k_seat / s`) gives a rail 7.6 % stiffer than the section's mean (60E1
+/// on 100 kN/mm ballast, the rail's level under 107.5 kN and the track's
+/// weight: 0.763 mm far out against the section's mean 0.826 mm), because
+/// between sleepers the rail bends (and shears) over its discrete supports:
+/// a wheel crossing the end then meets a step of 0.06 mm in the level
+/// under it, which at 201 km/h rings the class 91's wheelsets at their
+/// ~48 Hz bounce on the track. The
+/// far-field deflection of the rail under the track's weight is the
+/// discrete track's (the rail's weight through pad and ballast, half the
+/// sleeper's through the ballast). The mass and damping that move with the
+/// rail are those of a slow motion, the sleeper's half moving by
+/// `r = kp/(kp + kb)` of the rail: `m' = m_r + r² m_s/2s`,
+/// `c' = ((1 − r)² c_p + r² c_b)/s` (Rayleigh, below the sleeper's
+/// resonance on pad and ballast).
+pub(super) fn continuation(
+    params: &TrackParams,
+    options: &TrackOptions,
+    cb: f64,
+    ei: f64,
+) -> Result<Winkler, TrackError> {
+    let kb = options.ballast_stiffness;
     let kp = params.pad.vertical.stiffness.0;
+    let cp = params.pad.vertical.damping.0;
     let s = params.sleeper.spacing.0;
     let rail_weight = params.rail.mass_per_length.0 * GRAVITY * s;
     let sleeper_weight = 0.5 * params.sleeper.mass.0 * GRAVITY;
-    Winkler {
+    let r = kp / (kp + kb);
+    let g = section_compliance(params, options)?;
+    Ok(Winkler {
         ei,
-        modulus: kp * kb / (kp + kb) / s,
+        modulus: ((4.0 * ei).powf(-0.25) / (2.0 * g)).powf(4.0 / 3.0),
         spacing: s,
         self_weight_deflection: rail_weight / kp + (rail_weight + sleeper_weight) / kb,
-    }
+        mass: params.rail.mass_per_length.0 + r * r * 0.5 * params.sleeper.mass.0 / s,
+        damping: ((1.0 - r).powi(2) * cp + r * r * cb) / s,
+    })
 }
 
-/// Adds the continuing track's static stiffness and the load of its weight
-/// at the first and last rail node of both rails (vertical plane).
+/// Sleepers of the sound section on which [`section_compliance`] is taken.
+const CALIBRATION_SLEEPERS: usize = 24;
+
+/// Positions per bay over which [`section_compliance`] is averaged.
+const CALIBRATION_POSITIONS: usize = 16;
+
+/// The section's mean static compliance under a wheel, m/N: the deflection
+/// of the rail under a unit force on each rail (a wheelset), with the
+/// rail's local compliance inside its element, averaged over 16 positions
+/// evenly spread over the middle bay of a sound, pinned section of 24
+/// sleepers with the section's rail elements and ballast stiffness.
+pub fn section_compliance(params: &TrackParams, options: &TrackOptions) -> Result<f64, TrackError> {
+    let sound = TrackOptions {
+        sleepers: CALIBRATION_SLEEPERS,
+        gaps: Vec::new(),
+        ends: RailEnds::Pinned,
+        ..options.clone()
+    };
+    let m = TrackModel::new(params, &sound)?;
+    let mut factor = SpdFactor::new(&m.stiffness, "track stiffness")?;
+    let (s, mid) = (m.spacing, m.sleeper_x(CALIBRATION_SLEEPERS / 2));
+    let mut sum = 0.0;
+    for j in 0..CALIBRATION_POSITIONS {
+        let x = mid + (j as f64 + 0.5) / CALIBRATION_POSITIONS as f64 * s;
+        let mut u = vec![0.0; m.n_dof];
+        for rail in [Rail::Left, Rail::Right] {
+            m.add_vertical_load(&mut u, rail, x, 1.0)?;
+        }
+        factor.solve_in_place(&mut u);
+        let pt = m.rail_point(Rail::Left, x).expect("mid-section");
+        let w: f64 = (pt.w_dofs.iter().zip(pt.w_shape))
+            .filter_map(|(d, n)| d.map(|d| n * u[d]))
+            .sum();
+        sum += w + pt.w_local_compliance;
+    }
+    Ok(sum / CALIBRATION_POSITIONS as f64)
+}
+
+/// Adds the continuing track's stiffness, mass and damping and the load of
+/// its weight at the first and last rail node of both rails (vertical
+/// plane). The mass and damping are the continuation's own, condensed on
+/// the end's static modes (Rayleigh–Ritz with `n(a)` as the shapes):
+/// `M = m' ∫₀^∞ n nᵀ da`, `C = c' ∫₀^∞ n nᵀ da`, with
+///
+/// ```text
+/// ∫ n nᵀ da = | 3/(4β)    1/(4β²) |
+///             | 1/(4β²)   1/(8β³) |
+/// ```
+///
+/// so that the end responds to a load at the frequencies of a wheel's
+/// bounce as the continuing track does, not as a massless, undamped spring
+/// (the static solution is unchanged); the half bay between the end node
+/// and the last sleeper adds its support's share `(m' − m_r) s/2`,
+/// `c' s/2` at the end node.
 pub(super) fn add_elastic_ends(
-    km: &mut Triplets,
+    [km, cm, mm]: [&mut Triplets; 3],
     gravity: &mut [f64],
     rail_dofs: &[[[Option<usize>; 5]; 2]],
     winkler: &Winkler,
+    beam: &PlanarBeam,
+    rail_mass: f64,
 ) {
     let k = winkler.end_stiffness();
+    let modes = winkler.mode_integrals();
     let w_inf = winkler.self_weight_deflection;
     let last = rail_dofs.len() - 1;
     // ξ runs outward: against x at the first node, along x at the last.
@@ -342,21 +471,96 @@ pub(super) fn add_elastic_ends(
         for r in 0..2 {
             let d = &rail_dofs[node][r];
             let dofs = [d[RailDof::W as usize], d[RailDof::PsiW as usize]];
-            // The continuation's foundation starts at the end node, one bay
-            // beyond the last sleeper, whose support reaches only half a bay
-            // out: the half bay between is a spring at the end node.
-            let half_bay = 0.5 * winkler.modulus * winkler.spacing;
-            let block = [
-                [k[0][0] + half_bay, outward * k[0][1]],
-                [outward * k[1][0], k[1][1]],
-            ];
-            km.add_block(&dofs, &block);
-            for (dof, row) in dofs.iter().zip(block) {
+            let block = |m: &[[f64; 2]; 2], scale: f64| {
+                [
+                    [scale * m[0][0], outward * scale * m[0][1]],
+                    [outward * scale * m[1][0], scale * m[1][1]],
+                ]
+            };
+            let stiff = block(&k, 1.0);
+            km.add_block(&dofs, &stiff);
+            mm.add_block(&dofs, &block(&modes, winkler.mass));
+            cm.add_block(&dofs, &block(&modes, winkler.damping));
+            for (dof, row) in dofs.iter().zip(stiff) {
                 if let Some(dof) = dof {
                     gravity[*dof] += row[0] * w_inf;
                 }
             }
         }
+    }
+    half_bays([km, cm, mm], gravity, rail_dofs, winkler, beam, rail_mass);
+}
+
+/// The continuation's foundation starts at the end node, one bay beyond
+/// the last sleeper, whose support reaches only half a bay out: the half
+/// bay between carries the continuation's foundation (stiffness `k`, the
+/// support's mass `m' − m_r` and damping `c'` per length) on the section's
+/// own rail elements (consistent matrices `∫ N Nᵀ dx` by Gauss–Legendre,
+/// exact for the cubic shapes), with its weight's load.
+fn half_bays(
+    [km, cm, mm]: [&mut Triplets; 3],
+    gravity: &mut [f64],
+    rail_dofs: &[[[Option<usize>; 5]; 2]],
+    winkler: &Winkler,
+    beam: &PlanarBeam,
+    rail_mass: f64,
+) {
+    // 4-point Gauss–Legendre on [0, 1].
+    const G: [(f64, f64); 4] = [
+        (0.069_431_844_202_973_71, 0.173_927_422_568_726_93),
+        (0.330_009_478_207_571_9, 0.326_072_577_431_273_07),
+        (0.669_990_521_792_428_1, 0.326_072_577_431_273_07),
+        (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
+    ];
+    let le = beam.length;
+    let half = 0.5 * winkler.spacing;
+    let n_el = rail_dofs.len() - 1;
+    let support_mass = winkler.mass - rail_mass;
+    let preload = winkler.modulus * winkler.self_weight_deflection;
+    let mut e = 0;
+    while (e as f64) * le < half - 1e-9 * le && e < n_el {
+        // The covered part of the e-th element from the end: outward
+        // distance [e le, e le + span].
+        let span = ((e + 1) as f64 * le).min(half) - e as f64 * le;
+        for at_start in [true, false] {
+            let el = if at_start { e } else { n_el - 1 - e };
+            let mut nn = [[0.0; 4]; 4];
+            let mut n1 = [0.0; 4];
+            for (t, wt) in G {
+                let dist = e as f64 * le + t * span;
+                let xi = if at_start {
+                    dist / le - e as f64
+                } else {
+                    (e + 1) as f64 - dist / le
+                };
+                let n = beam.shape_w(xi);
+                for i in 0..4 {
+                    n1[i] += wt * span * n[i];
+                    for j in 0..4 {
+                        nn[i][j] += wt * span * n[i] * n[j];
+                    }
+                }
+            }
+            for r in 0..2 {
+                let (d1, d2) = (&rail_dofs[el][r], &rail_dofs[el + 1][r]);
+                let dofs = [
+                    d1[RailDof::W as usize],
+                    d1[RailDof::PsiW as usize],
+                    d2[RailDof::W as usize],
+                    d2[RailDof::PsiW as usize],
+                ];
+                for (dof, n) in dofs.iter().zip(n1) {
+                    if let Some(dof) = dof {
+                        gravity[*dof] += preload * n;
+                    }
+                }
+                let scaled = |q: f64| nn.map(|row| row.map(|v| q * v));
+                km.add_block(&dofs, &scaled(winkler.modulus));
+                cm.add_block(&dofs, &scaled(winkler.damping));
+                mm.add_block(&dofs, &scaled(support_mass));
+            }
+        }
+        e += 1;
     }
 }
 
@@ -371,6 +575,8 @@ mod tests {
             modulus: 60e6 / 0.65,
             self_weight_deflection: 0.0,
             spacing: 0.65,
+            mass: 60.2,
+            damping: 0.0,
         }
     }
 
@@ -434,6 +640,29 @@ mod tests {
         }
         assert_eq!(w.clamped_compliance(0.0).0, 0.0);
         assert!((w.clamped_compliance(w.reach()).0 / g0 - 1.0).abs() < 1e-6);
+    }
+
+    /// The end's mode integrals against a quadrature of `n(a) n(a)ᵀ`.
+    #[test]
+    fn mode_integrals_match_a_quadrature() {
+        let w = rail();
+        let (n, len) = (400_000, 40.0);
+        let h = len / n as f64;
+        let mut q = [[0.0; 2]; 2];
+        for i in 0..n {
+            let s = w.shape((i as f64 + 0.5) * h);
+            for r in 0..2 {
+                for c in 0..2 {
+                    q[r][c] += s[r] * s[c] * h;
+                }
+            }
+        }
+        let m = w.mode_integrals();
+        for r in 0..2 {
+            for c in 0..2 {
+                assert!((q[r][c] / m[r][c] - 1.0).abs() < 1e-6, "{q:?} vs {m:?}");
+            }
+        }
     }
 
     /// The influence line is the infinite beam's: its integral over the line

@@ -381,10 +381,19 @@ impl TrackModel {
             ballast_damping: cb,
         };
         let gaps = supports.add(params, options, [&mut km, &mut cm, &mut mm], &mut gravity);
-        let winkler =
-            (options.ends == RailEnds::Elastic).then(|| continuation(params, kb, vertical_beam.ei));
+        let winkler = match options.ends {
+            RailEnds::Elastic => Some(continuation(params, options, cb, vertical_beam.ei)?),
+            RailEnds::Pinned => None,
+        };
         if let Some(w) = &winkler {
-            add_elastic_ends(&mut km, &mut gravity, &rail_dofs, w);
+            add_elastic_ends(
+                [&mut km, &mut cm, &mut mm],
+                &mut gravity,
+                &rail_dofs,
+                w,
+                &vertical_beam,
+                params.rail.mass_per_length.0,
+            );
         }
 
         Ok(TrackModel {

@@ -48,9 +48,10 @@ fn the_unloaded_track_sags_uniformly_on_elastic_ends() {
 }
 
 /// A wheel load over the first sleeper deflects the rail under it within
-/// 3 % of the same load in the middle of the section (2.4 % measured:
-/// discrete against continuous support beyond the end); with pinned ends
-/// the rail is held (15 % less).
+/// 1 % of the same load in the middle of the section (0.3 % less
+/// measured; 2.4 % more with the continuation's foundation smeared from
+/// the seats, before it was made the section's equivalent); with pinned
+/// ends the rail is held (15 % less).
 #[test]
 fn a_load_at_the_section_end_deflects_the_rail_as_in_the_middle() {
     let under = |ends, sleeper: usize| {
@@ -73,7 +74,7 @@ fn a_load_at_the_section_end_deflects_the_rail_as_in_the_middle() {
         end * 1e3,
         pinned * 1e3
     );
-    assert!((end / mid - 1.0).abs() < 0.03, "{end} vs {mid}");
+    assert!((end / mid - 1.0).abs() < 0.01, "{end} vs {mid}");
     assert!(pinned < 0.9 * mid, "{pinned} vs {mid}");
 }
 
@@ -108,9 +109,12 @@ fn largest_jump(out: &voidtrack::case::CaseOutput, q: Quantity) -> f64 {
 /// peak pad and ballast forces change by at most 1.2 % from one sleeper to
 /// the next (1.0 % measured; 4.3 % with pinned ends), and no wheel force
 /// anywhere in the run, on the section or beyond it, exceeds the zone's
-/// largest by more than 10 % (8.7 % measured, just beyond the exit: the
-/// wheels leave the section's dynamic track for its static continuation;
-/// pinned: they run up the ramp of the pinned end, 2.4 times the zone's).
+/// largest by more than 4 %, within the sleeper-passing ripple (the zone's
+/// largest is 5.6 % over the static load): 2.9 % measured, at the entry
+/// over the first sleeper. (8.7 % just beyond the exit with a massless,
+/// undamped continuation whose foundation was smeared from the seats;
+/// pinned: the wheels run up the ramp of the pinned end, 2.4 times the
+/// zone's.)
 #[test]
 fn a_vehicle_crosses_the_section_ends_without_a_step() {
     let elastic = nominal("elastic");
@@ -140,7 +144,7 @@ fn a_vehicle_crosses_the_section_ends_without_a_step() {
         );
     }
     assert!(
-        e_ratio < 1.10,
+        e_ratio < 1.04,
         "a wheel force outside the zone {e_ratio} times the zone's"
     );
     assert!(p_jumps.iter().any(|j| *j > 0.03), "pinned: {p_jumps:?}");
@@ -150,9 +154,10 @@ fn a_vehicle_crosses_the_section_ends_without_a_step() {
 /// Full mode on the seed's 1200 m curve with 150 mm cant at 201 km/h on
 /// 100 kN/mm (the case whose exit transient was largest): with the
 /// vertical continuation no wheel force anywhere exceeds the zone's
-/// largest by more than 12 % (1.10 measured, just beyond the exit) and the
-/// largest lateral wheel force anywhere is within 30 % of the zone's (43
-/// against 34.5 kN measured); the peak pad and ballast forces change by at
+/// largest by more than 3 % (1.019 measured; 1.10 with the massless,
+/// smeared continuation) and the largest lateral wheel force anywhere is
+/// within 20 % of the zone's (1.164 measured; 1.25 before); the peak pad
+/// and ballast forces change by at
 /// most 1 % from one sleeper to the next (0.2 % measured). Pinned, the
 /// wheels climb the pinned end at the exit: 476 kN, 3.0 times the zone's,
 /// and 106 kN laterally.
@@ -180,9 +185,58 @@ fn the_full_vehicle_leaves_a_curved_section_without_a_step() {
     println!(
         "full mode, anywhere / zone (Q, Y): elastic {e:?}, pinned {p:?}; elastic jumps {jumps:?}"
     );
-    assert!(e[0] < 1.12 && e[1] < 1.3, "elastic: {e:?}");
+    assert!(e[0] < 1.03 && e[1] < 1.2, "elastic: {e:?}");
     assert!(p[0] > 2.0 && p[1] > 2.0, "pinned: {p:?}");
     for j in jumps {
         assert!(j < 0.01, "elastic ends: a sleeper-to-sleeper change of {j}");
     }
+}
+
+/// A force moving slowly (36 km/h) from 8 m before the section to beyond
+/// it: the rail under it far out on the continuation is at the section's
+/// mean level under it (within 0.5 %: the continuation's foundation is the
+/// section's equivalent, `section_compliance`; smeared from the seats it
+/// was 7 % stiffer), and nowhere from the continuation through the end
+/// bay to the first sleepers does it leave the sleeper-passing band of the
+/// middle of the section by more than 3 % (2.6 % measured, mid end bay).
+#[test]
+fn a_slow_load_finds_the_sections_level_on_the_continuation() {
+    let case = "vehicle: load:107.5kN\nspeed: 36 km/h\nballast_stiffness: 100 kN/mm\nstart_position: -8 m\n";
+    let out = run_case(&CaseFile::from_yaml(case, "test case").unwrap(), None).unwrap();
+    let h = &out.result.history;
+    let at = |lo: f64, hi: f64| -> Vec<f64> {
+        (h.position.iter().zip(&h.rail_deflection[0]))
+            .filter(|(x, _)| **x > lo && **x < hi)
+            .map(|(_, w)| *w)
+            .collect()
+    };
+    let mid = at(6.5, 13.0);
+    let (lo, hi) = mid
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), w| (a.min(*w), b.max(*w)));
+    let mean = mid.iter().sum::<f64>() / mid.len() as f64;
+    let far = at(-8.0, -7.0);
+    let far_mean = far.iter().sum::<f64>() / far.len() as f64;
+    let near = at(-7.0, 1.3);
+    let (nlo, nhi) = near
+        .iter()
+        .fold((f64::MAX, 0.0f64), |(a, b), w| (a.min(*w), b.max(*w)));
+    println!(
+        "rail under a slow load: section {:.4}..{:.4} mm (mean {:.4}), far {:.4} mm, near the end {:.4}..{:.4} mm",
+        lo * 1e3,
+        hi * 1e3,
+        mean * 1e3,
+        far_mean * 1e3,
+        nlo * 1e3,
+        nhi * 1e3
+    );
+    assert!(far.len() > 10 && mid.len() > 100);
+    assert!(
+        (far_mean / mean - 1.0).abs() < 0.005,
+        "{far_mean} vs {mean}"
+    );
+    assert!(
+        nlo > 0.97 * lo && nhi < 1.03 * hi,
+        "{nlo}..{nhi} against {lo}..{hi}"
+    );
 }

@@ -76,6 +76,7 @@ use super::record::{Channels, Method, WheelSample};
 use super::scheme::Coefficients;
 use super::state::{TrackState, VehicleState};
 use super::stats::Stats;
+use super::support::{Condensed, MovingSupport, SupportState};
 use super::vehicle::VehicleModel;
 use crate::contact::geometry::{RailPose, WheelsetPose};
 use crate::frame::Rail;
@@ -105,6 +106,9 @@ struct WheelAt {
     point: Option<RailPoint>,
     irr_z: (f64, f64),
     irr_y: (f64, f64),
+    /// Off the section on elastic ends: the condensed oscillator of the
+    /// continuation under it ([`super::support`]), on its vertical channel.
+    support: Option<Condensed>,
 }
 
 /// The full 3D method.
@@ -147,6 +151,10 @@ pub struct FullMethod<'a> {
     rail_loads: Vec<[f64; 2]>,
     /// Per wheel: its static load, N.
     static_q: Vec<f64>,
+    /// The continuation's moving mass under the wheels off the section
+    /// (elastic ends), and its state under each wheel.
+    support: Option<MovingSupport>,
+    under: Vec<SupportState>,
     /// Per wheel: beyond the continuation's reach, the depth of the rail
     /// under it but for its own force, m
     /// ([`crate::track::TrackModel::off_section_levels`]; 0 when pinned).
@@ -350,6 +358,11 @@ impl<'a> FullMethod<'a> {
             },
             rail_loads: vec![[0.0; 2]; n_wheels],
             static_q,
+            support: match track {
+                TrackRef::Flexible(m) => m.continuation().map(|w| MovingSupport::of(&w)),
+                TrackRef::Moving(_) => None,
+            },
+            under: vec![SupportState::default(); n_wheels],
             off_level,
             datum,
             wheels,
@@ -381,7 +394,9 @@ impl<'a> FullMethod<'a> {
         }
         let xv = self.spec.position(0.0);
         let mut chs = Vec::new();
-        let mut wheels = self.locate(xv, &mut chs);
+        // The continuation's oscillators at rest under the settling wheels.
+        let statics = Coefficients::statics();
+        let mut wheels = self.locate(xv, &mut chs, &statics);
         match self.track {
             TrackRef::Flexible(_) if wheels.iter().any(|w| w.point.is_some()) => {
                 return Err(SolverError::Setup(
@@ -434,6 +449,7 @@ impl<'a> FullMethod<'a> {
             let q1 = match out {
                 Ok((y, q, _)) => {
                     self.keep_rail_loads(&wheels, &y);
+                    self.advance_supports(&wheels, &statics);
                     q
                 }
                 Err(e) => {
@@ -474,6 +490,17 @@ impl<'a> FullMethod<'a> {
         out
     }
 
+    /// The continuation's oscillators at the end of a step of scheme `k`
+    /// under the wheels' vertical loads just kept (at rest under a wheel
+    /// on the section).
+    fn advance_supports(&mut self, wheels: &[WheelAt], k: &Coefficients) {
+        for (c, wa) in wheels.iter().enumerate() {
+            self.under[c] = wa.support.map_or(SupportState::default(), |cond| {
+                self.under[c].advanced(&cond, self.rail_loads[c][0], k)
+            });
+        }
+    }
+
     /// Keeps each wheel's vertical and lateral channel loads `y` of the
     /// step just taken (for the next step's start, `newton::fixed`).
     fn keep_rail_loads(&mut self, wheels: &[WheelAt], y: &[f64]) {
@@ -482,8 +509,12 @@ impl<'a> FullMethod<'a> {
         }
     }
 
-    /// Locates the wheels at reference position `xv`; their channels first in `chs`.
-    fn locate(&self, xv: f64, chs: &mut Vec<Channel>) -> Vec<WheelAt> {
+    /// Locates the wheels at reference position `xv`; their channels first
+    /// in `chs`. Off the section the vertical channel's compliance is the
+    /// continuation's oscillator's under the wheel in a step of scheme `k`
+    /// (its predicted displacement goes into the step's `z*`,
+    /// `newton::fixed`).
+    fn locate(&self, xv: f64, chs: &mut Vec<Channel>, k: &Coefficients) -> Vec<WheelAt> {
         let mut out = Vec::with_capacity(self.wheels.len());
         for (c, &(w, rail)) in self.wheels.iter().enumerate() {
             let s = xv + self.vehicle.wheelsets[w].x;
@@ -499,6 +530,19 @@ impl<'a> FullMethod<'a> {
                 .lateral_irregularity
                 .as_ref()
                 .map_or((0.0, 0.0), |i| i.at(rail, s));
+            let mut support = None;
+            let mut under = |mut vertical: Channel| {
+                let cond = self.support.map_or(
+                    Condensed {
+                        compliance: vertical.compliance,
+                        predicted: 0.0,
+                    },
+                    |s| s.condense(vertical.compliance, &self.under[c], k),
+                );
+                vertical.compliance = cond.compliance;
+                support = Some(cond);
+                vertical
+            };
             let (channel, point) = match self.track {
                 TrackRef::Flexible(m) => {
                     let (x0, x1) = m.rail_range();
@@ -533,7 +577,7 @@ impl<'a> FullMethod<'a> {
                             .filter(|&(j, ((_, r), _))| j != c && *r == rail)
                             .map(|(_, (&(w2, _), &q))| (xv + self.vehicle.wheelsets[w2].x, q));
                         irr_z.0 += m.end_level(&ep, others);
-                        off(chs, Channel::from_end_point(&ep))
+                        off(chs, under(Channel::from_end_point(&ep)))
                     } else if let Some(g0) = m.far_compliance() {
                         // Beyond the reach: the infinite track's static
                         // depth and compliance.
@@ -542,7 +586,7 @@ impl<'a> FullMethod<'a> {
                             compliance: g0,
                             ..Default::default()
                         };
-                        off(chs, far)
+                        off(chs, under(far))
                     } else {
                         // Pinned ends: rigid track at the undeflected level.
                         (None, None)
@@ -570,6 +614,7 @@ impl<'a> FullMethod<'a> {
                 point,
                 irr_z,
                 irr_y,
+                support,
             });
         }
         out
@@ -585,7 +630,7 @@ impl Method for FullMethod<'_> {
         let t1 = (self.step + 1) as f64 * c.dt;
         let xv = self.spec.position(t1);
         let mut chs = Vec::with_capacity(32);
-        let wheels = self.locate(xv, &mut chs);
+        let wheels = self.locate(xv, &mut chs, &c);
         let any_on = on_track_dofs(&wheels, &chs);
         if any_on && !self.track_active {
             self.track_active = true;
@@ -627,6 +672,7 @@ impl Method for FullMethod<'_> {
             }
         };
         self.keep_rail_loads(&wheels, &y);
+        self.advance_supports(&wheels, &c);
         if self.track_active {
             cols.add_responses(&chs, &y, &mut u_star);
             self.state.update(&c, u_star);

@@ -62,6 +62,7 @@ use super::record::{Channels, EnergySample, Method, WheelSample};
 use super::scheme::Coefficients;
 use super::state::{TrackState, VehicleState};
 use super::stats::Stats;
+use super::support::{Condensed, MovingSupport, SupportState};
 use super::vehicle::VehicleInput;
 use crate::frame::Rail;
 use crate::quantity::Quantity;
@@ -89,6 +90,9 @@ struct WheelState {
     irregularity: (f64, f64),
     /// The static level of the rail under the wheel off the section, m.
     level: f64,
+    /// Off the section on elastic ends: the condensed oscillator of the
+    /// continuation under it ([`super::support`]).
+    support: Option<Condensed>,
 }
 
 /// The vertical method.
@@ -124,6 +128,10 @@ pub struct VerticalMethod<'a> {
     off_level: Vec<f64>,
     /// Static wheel loads, N.
     static_q: Vec<f64>,
+    /// The continuation's moving mass under the wheels off the section
+    /// (elastic ends), and its state under each wheel.
+    support: Option<MovingSupport>,
+    under: Vec<SupportState>,
     /// `S_v⁻¹ D` (D: the wheel directions as columns) for the block
     /// elimination of the vehicle in Newton steps without active nonlinear
     /// elements, and `S_v⁻¹`.
@@ -237,6 +245,10 @@ impl<'a> VerticalMethod<'a> {
             TrackRef::Moving(_) => vec![0.0; wheel_pos.len()],
         };
         let static_q = q0.clone();
+        let support = match track {
+            TrackRef::Flexible(m) => m.continuation().map(|w| MovingSupport::of(&w)),
+            TrackRef::Moving(_) => None,
+        };
         let samples = wheel_pos
             .iter()
             .map(|&(x, rail)| WheelSample {
@@ -268,6 +280,8 @@ impl<'a> VerticalMethod<'a> {
             wheel_set: vehicle.wheelsets(),
             off_level,
             static_q,
+            support,
+            under: vec![SupportState::default(); n_wheels],
             fast,
             time: 0.0,
             step: 0,
@@ -288,8 +302,10 @@ impl<'a> VerticalMethod<'a> {
     }
 
     /// Locates every wheel at reference position `xv`; pushes the flexible
-    /// contacts' channels to `chs` (before the gap channels).
-    fn locate(&self, xv: f64, chs: &mut Vec<Channel>) -> Vec<WheelState> {
+    /// contacts' channels to `chs` (before the gap channels). Off the
+    /// section the channel's compliance and level are those of the
+    /// continuation's oscillator under the wheel in a step of scheme `k`.
+    fn locate(&self, xv: f64, chs: &mut Vec<Channel>, k: &Coefficients) -> Vec<WheelState> {
         let mut out = Vec::with_capacity(self.wheel_pos.len());
         for (c, &(xo, rail)) in self.wheel_pos.iter().enumerate() {
             let x = xv + xo;
@@ -299,6 +315,19 @@ impl<'a> VerticalMethod<'a> {
                 .as_ref()
                 .map_or((0.0, 0.0), |i| i.at(rail, x));
             let mut level = 0.0;
+            let mut support = None;
+            let mut under = |static_compliance: f64, level: &mut f64| {
+                let cond = self.support.map_or(
+                    Condensed {
+                        compliance: static_compliance,
+                        predicted: 0.0,
+                    },
+                    |s| s.condense(static_compliance, &self.under[c], k),
+                );
+                *level += cond.predicted;
+                support = Some(cond);
+                cond.compliance
+            };
             let (channel, point, on) = match self.track {
                 TrackRef::Flexible(m) => {
                     let (x0, x1) = m.rail_range();
@@ -316,7 +345,8 @@ impl<'a> VerticalMethod<'a> {
                         // wheels off the section there (at their static
                         // loads).
                         level = self.end_level(m, c, xv, &ep);
-                        let ch = Channel::from_end_point(&ep);
+                        let mut ch = Channel::from_end_point(&ep);
+                        ch.compliance = under(ep.compliance, &mut level);
                         chs.push(ch);
                         (Some(chs.len() - 1), None, Some((ch, ep.compliance_slope)))
                     } else if let Some(g0) = m.far_compliance() {
@@ -325,7 +355,7 @@ impl<'a> VerticalMethod<'a> {
                         // other wheels at their static loads.
                         level = self.off_level[c];
                         let ch = Channel {
-                            compliance: g0,
+                            compliance: under(g0, &mut level),
                             ..Default::default()
                         };
                         chs.push(ch);
@@ -355,6 +385,7 @@ impl<'a> VerticalMethod<'a> {
                 x,
                 irregularity: irr,
                 level,
+                support,
             });
         }
         out
@@ -376,11 +407,11 @@ impl<'a> VerticalMethod<'a> {
         let mut stat = Columns::new(SpdFactor::new(km, "track stiffness")?);
         let mut chs = Vec::new();
         let xv = self.spec.position(0.0);
-        let wheels = self.locate(xv, &mut chs);
+        let coef = Coefficients::statics();
+        let wheels = self.locate(xv, &mut chs, &coef);
         chs.extend(self.gap_channels.iter().copied());
         let mut u_star = self.track.gravity().to_vec();
         stat.factor.solve_in_place(&mut u_star);
-        let coef = Coefficients::statics();
         let s_v = vehicle_effective(self.vehicle, &coef);
         let r_v = DVector::zeros(self.veh.q.len());
         let (y, q, iters) =
@@ -390,8 +421,19 @@ impl<'a> VerticalMethod<'a> {
         self.state.u = u;
         self.veh.q = q;
         self.stats.newton_iterations += iters;
+        self.advance_supports(&wheels, &coef);
         self.located = wheels;
         Ok(())
+    }
+
+    /// The continuation's oscillators at the end of a step of scheme `k`
+    /// under the new wheel forces (at rest under a wheel on the section).
+    fn advance_supports(&mut self, wheels: &[WheelState], k: &Coefficients) {
+        for (c, ws) in wheels.iter().enumerate() {
+            self.under[c] = ws.support.map_or(SupportState::default(), |cond| {
+                self.under[c].advanced(&cond, self.q_force[c], k)
+            });
+        }
     }
 }
 
@@ -745,7 +787,7 @@ impl Method for VerticalMethod<'_> {
         cols.factor.solve_in_place(&mut u_star);
 
         let mut chs = Vec::with_capacity(16);
-        let wheels = self.locate(self.spec.position(t1), &mut chs);
+        let wheels = self.locate(self.spec.position(t1), &mut chs, &c);
         chs.extend(self.gap_channels.iter().copied());
         let r_v = match self.vehicle {
             VehicleInput::Dynamic(v) => self.veh.rhs(&c, &v.mass, &v.damping),
@@ -769,6 +811,7 @@ impl Method for VerticalMethod<'_> {
         self.stats.newton_max = self.stats.newton_max.max(iters);
         self.state.update(&c, u_star);
         self.veh.update(&c, q1);
+        self.advance_supports(&wheels, &c);
         for (c, (s, ws)) in self.samples.iter_mut().zip(&wheels).enumerate() {
             *s = WheelSample {
                 x: ws.x,
@@ -830,7 +873,7 @@ impl Method for VerticalMethod<'_> {
     fn initial_energy(&self) -> Option<EnergySample> {
         self.options.energy.then(|| {
             let mut chs = Vec::new();
-            let wheels0 = self.locate(self.spec.position(0.0), &mut chs);
+            let wheels0 = self.locate(self.spec.position(0.0), &mut chs, &Coefficients::statics());
             EnergySample {
                 time: 0.0,
                 energy: self.total_energy(&wheels0),

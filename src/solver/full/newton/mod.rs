@@ -285,10 +285,11 @@ impl FullMethod<'_> {
     /// What the step's iteration holds fixed. A wheel channel's
     /// displacement at the start of the step includes its compliance's
     /// share under the wheel's load of the last step (the rail's local
-    /// bending between nodes, the continuation's compliance beyond an
-    /// end), as the iterate's does ([`Self::kinematics`]): the rail's
-    /// velocity under the wheel is then the rate of the same quantity,
-    /// not the compliant displacement divided by the step.
+    /// bending between nodes; beyond an end the continuation's oscillator,
+    /// with its velocity and acceleration), as the iterate's does
+    /// ([`Self::kinematics`]): the rail's velocity under the wheel is then
+    /// the rate of the same quantity, not the compliant displacement
+    /// divided by the step.
     fn fixed(
         &self,
         chs: &[Channel],
@@ -298,17 +299,26 @@ impl FullMethod<'_> {
         coef: &Coefficients,
     ) -> Fixed {
         let s = &self.state;
-        let z_star: Vec<f64> = chs.iter().map(|ch| ch.value(u_star)).collect();
+        let mut z_star: Vec<f64> = chs.iter().map(|ch| ch.value(u_star)).collect();
         let mut z_prev: Vec<(f64, f64, f64)> = chs
             .iter()
             .map(|ch| (ch.value(&s.u), ch.value(&s.v), ch.value(&s.a)))
             .collect();
-        for (wa, load) in wheels.iter().zip(&self.rail_loads) {
-            if let Some(ch) = wa.channel {
-                for a in 0..2 {
-                    z_prev[ch + a].0 += chs[ch + a].compliance * load[a];
+        for ((wa, load), under) in wheels.iter().zip(&self.rail_loads).zip(&self.under) {
+            let Some(ch) = wa.channel else { continue };
+            match wa.support {
+                // Off the section: the continuation's oscillator, its
+                // predicted displacement in `z*` and its state at the start.
+                Some(cond) => {
+                    z_star[ch] += cond.predicted;
+                    let (u, v, a) = under.kinematics();
+                    z_prev[ch].0 += u;
+                    z_prev[ch].1 += v;
+                    z_prev[ch].2 += a;
                 }
+                None => z_prev[ch].0 += chs[ch].compliance * load[0],
             }
+            z_prev[ch + 1].0 += chs[ch + 1].compliance * load[1];
         }
         let (qc, qcd, f_frame) =
             super::frame::frame_terms(&self.options.geometry, self.vehicle, self.spec.speed, xv);

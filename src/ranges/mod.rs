@@ -4,13 +4,19 @@
 //! README's table of input ranges is generated from [`every`] and checked
 //! against it by a test, so the two cannot drift apart. The input files'
 //! fields have their own modules: [`vehicle`], [`track`], [`standard`]
-//! (standards and limits); [`every`] is all of them. A `*` in a field
+//! (standards and limits), [`degrade`] (the EN 13848-5 levels, the
+//! traffic, the horizon) and [`profile`] (measured wheel and rail
+//! profiles); [`every`] is all of them. A `*` in a field
 //! stands for any one name (`bodies[].inertia.*`), `[]` for any index.
 //!
-//! Bounds are inclusive and in SI units; `text` is how people read them.
+//! Bounds are inclusive and in SI units, except the [`degrade`] ones that
+//! say their unit (mm, MGT per year, passages per day, years, as the files
+//! write them); `text` is how people read them.
 //! A value outside is an input error (exit 2) naming the file, the field
 //! and this range, never a run that ignores it or runs without end.
 
+pub mod degrade;
+pub mod profile;
 pub mod standard;
 pub mod track;
 pub mod vehicle;
@@ -44,9 +50,12 @@ impl Range {
     }
 }
 
-/// A value as a message quotes it: `12.5 mm`; an infinite value (a number
-/// too large to represent once converted to SI) or NaN in words, so that no
-/// message prints `inf` or `NaN`.
+/// A value as a message quotes it: `12.5 mm`, to 12 significant digits
+/// (a unit conversion's last bit does not show: `40 deg`, not
+/// `40.00000000000001 deg`), in exponent form beyond 1e15 and below 1e-6
+/// (`1e308 mm`); an infinite value (a number too large to represent once
+/// converted to SI) or NaN in words, so that no message prints `inf` or
+/// `NaN`.
 pub fn shown(value: f64, unit: &str) -> String {
     let u = if unit.is_empty() {
         String::new()
@@ -61,7 +70,12 @@ pub fn shown(value: f64, unit: &str) -> String {
             if value < 0.0 { "minus " } else { "" }
         )
     } else {
-        format!("{value}{u}")
+        let v: f64 = format!("{value:.11e}").parse().unwrap_or(value);
+        if v != 0.0 && !(1e-6..1e15).contains(&v.abs()) {
+            format!("{v:e}{u}")
+        } else {
+            format!("{v}{u}")
+        }
     }
 }
 
@@ -312,12 +326,14 @@ pub const DEFAULT_RECEPTANCE_WORK: f64 = 1e8;
 pub const DEFAULT_MAX_WORK: f64 = 1e10;
 
 /// Every range: [`ALL`], then the vehicle, track, standard and limits
-/// files'.
+/// files', the degradation's and the measured profiles'.
 pub fn every() -> impl Iterator<Item = &'static Range> {
     ALL.iter()
         .chain(vehicle::ALL)
         .chain(track::ALL)
         .chain(standard::ALL)
+        .chain(degrade::ALL)
+        .chain(profile::ALL)
 }
 
 /// The README's table of [`every`] range (Markdown).
@@ -349,6 +365,22 @@ mod tests {
         }
         assert!(WORK.contains(DEFAULT_MAX_WORK));
         assert!(RECEPTANCE_WORK.contains(DEFAULT_RECEPTANCE_WORK));
+    }
+
+    #[test]
+    fn a_shown_value_has_twelve_significant_digits_and_no_inf_or_nan() {
+        assert_eq!(shown(40.00000000000001, "deg"), "40 deg");
+        assert_eq!(shown(0.1 + 0.2, "mm"), "0.3 mm");
+        assert_eq!(shown(-12.5, "mm"), "-12.5 mm");
+        assert_eq!(shown(1e308, "mm"), "1e308 mm");
+        assert_eq!(shown(2.5e-9, "m"), "2.5e-9 m");
+        assert_eq!(shown(0.0, ""), "0");
+        assert_eq!(shown(123456.789, "N"), "123456.789 N");
+        assert_eq!(shown(f64::NAN, "mm"), "not a number");
+        assert_eq!(
+            shown(f64::NEG_INFINITY, "m"),
+            "minus a value too large to represent m"
+        );
     }
 
     #[test]

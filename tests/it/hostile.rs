@@ -574,8 +574,9 @@ fn a_case_build_error_names_the_case_file() {
 
 /// The shipped input files whose every numeric field has a range
 /// (`voidtrack::ranges::every`), with the kind of file (the ranges'
-/// `input`). The degradation's files (settlement laws, EN 13848-5 levels)
-/// are not among them.
+/// `input`), and the EN 13848-5 level limits (`levels`: their `*_mm`
+/// bounds are in mm, as the file writes them). The settlement laws carry
+/// their ranges in their own file.
 fn shipped_files() -> Vec<(&'static str, std::path::PathBuf)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
@@ -598,6 +599,7 @@ fn shipped_files() -> Vec<(&'static str, std::path::PathBuf)> {
         files.push(("standard", root.join("standards").join(f)));
     }
     files.push(("limits", root.join("standards/limits.yaml")));
+    files.push(("levels", root.join("standards/en13848-5.yaml")));
     files
 }
 
@@ -728,6 +730,9 @@ fn parse_input(kind: &str, text: &str, origin: &str) -> Result<(), String> {
             .map(drop)
             .map_err(|e| e.to_string()),
         "standard" => voidtrack::standards::Standard::parse(text, origin)
+            .map(drop)
+            .map_err(|e| e.to_string()),
+        "levels" => voidtrack::pipeline::degrade::level::parse_levels(text, origin)
             .map(drop)
             .map_err(|e| e.to_string()),
         _ => voidtrack::verdict::Limits::parse(text, origin)
@@ -870,7 +875,8 @@ fn a_shipped_file_out_of_range_is_refused_by_the_commands_naming_file_and_field(
     let t0 = Instant::now();
     let mut n = 0;
     for (k, (kind, path, v, text)) in file_mutations().into_iter().enumerate() {
-        if !seen.insert((kind, field_of(&path), v > 0.0)) {
+        // The level limits are built in: no command reads a user's.
+        if kind == "levels" || !seen.insert((kind, field_of(&path), v > 0.0)) {
             continue;
         }
         let file = dir.path().join(format!("{kind}-{k}.yaml"));

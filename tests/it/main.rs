@@ -7,6 +7,7 @@ mod contracts;
 mod curving;
 mod degrade;
 mod hostile;
+mod hostile_inputs;
 mod hunting;
 mod pipeline;
 mod reference;

@@ -135,24 +135,26 @@ impl Profile {
         points: &[[f64; 2]],
         half_window: f64,
     ) -> Result<Profile, ProfileError> {
-        if !(1e-4..=1e-2).contains(&half_window) {
+        use crate::ranges::profile::{PROFILE_HALF_WINDOW, PROFILE_POINTS};
+        if !PROFILE_HALF_WINDOW.contains(half_window) {
+            let got = crate::ranges::shown(half_window * 1e3, "mm");
             return Err(ProfileError::new(
                 name,
                 None,
                 format!(
-                    "the fit half-window must be between 0.1 mm and 10 mm; got {} mm",
-                    half_window * 1e3
+                    "the fit's half_window: {}",
+                    PROFILE_HALF_WINDOW.message(&got)
                 ),
             ));
         }
         let pts = dedupe(points);
-        if pts.len() < 5 {
+        if !PROFILE_POINTS.contains(pts.len() as f64) {
             return Err(ProfileError::new(
                 name,
                 None,
                 format!(
-                    "a profile needs at least 5 distinct points; got {}",
-                    pts.len()
+                    "points (their number): {}",
+                    PROFILE_POINTS.message(&pts.len().to_string())
                 ),
             ));
         }

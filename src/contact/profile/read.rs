@@ -13,6 +13,12 @@
 //! | `.ban`, `.whl` | MiniProf | header `Key=Value` lines up to `ColumnDef=X,Y`, then X Y points in mm (a leading `"` on a line is ignored); X positive toward the track centre, Y down (as the Manchester benchmark files): η = −X, z = Y |
 //! | anything else | CSV / text | two columns lateral, vertical in mm, separated by commas, semicolons, tabs or spaces; a first line that is not numeric is a header; `#` starts a comment; already in the pair frame |
 //!
+//! The points as read are checked against their documented ranges
+//! ([`crate::ranges::profile`]: each coordinate −500 to 500 mm and a
+//! finite number, at most 20 mm from the point before, 5 to 20000 points
+//! of which 5 distinct), the error naming the file, the line, the point
+//! and the coordinate; `NaN` or `inf` is never taken for a CSV header.
+//!
 //! After reading, the orientation is checked and corrected, with a note in
 //! [`Profile::notes`]: a rail whose highest point is not inside the profile
 //! has z flipped; a wheel whose flange tip (its lowest point) is not inside
@@ -23,6 +29,7 @@
 //! wheel is shifted vertically so that z = 0 at the taping line.
 
 use super::{Profile, ProfileError, ProfileKind};
+use crate::ranges::profile::{PROFILE_COORDINATE, PROFILE_POINTS, PROFILE_STEP};
 use std::path::Path;
 
 /// Options for reading measured profiles.
@@ -44,9 +51,11 @@ impl Default for ReadOptions {
     }
 }
 
-/// Points read from a file, before orientation: mm, with the kind the file declares.
+/// Points read from a file, before orientation: mm, each with its 1-based
+/// line, and the kind the file declares.
 struct RawProfile {
     points_mm: Vec<[f64; 2]>,
+    lines: Vec<usize>,
     declared: Option<ProfileKind>,
 }
 
@@ -102,6 +111,7 @@ pub fn parse_profile(
             ));
         }
     }
+    check_points(&raw, origin)?;
     let mut pts: Vec<[f64; 2]> = raw
         .points_mm
         .iter()
@@ -125,8 +135,8 @@ struct SimpackSections {
     declared: Option<ProfileKind>,
     /// `(key, value, line)` of each numeric `spline` option, in file order.
     options: Vec<(String, f64, usize)>,
-    /// The `point` block's (y, z), in the file's length unit.
-    points: Vec<[f64; 2]>,
+    /// The `point` block's (y, z), in the file's length unit, with their lines.
+    points: Vec<([f64; 2], usize)>,
 }
 
 /// The numeric `spline` options that are read (others are ignored).
@@ -150,9 +160,10 @@ const SPLINE_OPTIONS: [&str; 13] = [
 /// applied to the points in SIMPACK's order.
 fn parse_simpack(text: &str, origin: &str) -> Result<RawProfile, ProfileError> {
     let sections = read_simpack_sections(text, origin)?;
-    let points_mm = apply_spline_options(sections.points, &sections.options, origin)?;
+    let points = apply_spline_options(sections.points, &sections.options, origin)?;
     Ok(RawProfile {
-        points_mm,
+        points_mm: points.iter().map(|p| p.0).collect(),
+        lines: points.iter().map(|p| p.1).collect(),
         declared: sections.declared,
     })
 }
@@ -169,7 +180,7 @@ fn read_simpack_sections(text: &str, origin: &str) -> Result<SimpackSections, Pr
     let mut sec = Sec::None;
     let mut declared = None;
     let mut opts: Vec<(String, f64, usize)> = Vec::new();
-    let mut pts: Vec<[f64; 2]> = Vec::new();
+    let mut pts: Vec<([f64; 2], usize)> = Vec::new();
     let mut saw_points = false;
     for (i, raw) in text.lines().enumerate() {
         let line_no = i + 1;
@@ -238,8 +249,10 @@ fn read_simpack_sections(text: &str, origin: &str) -> Result<SimpackSections, Pr
             let parsed: Result<Vec<f64>, _> =
                 nums.iter().take(3).map(|t| t.parse::<f64>()).collect();
             match parsed {
-                Ok(v) if v.len() >= 2 && v[0].is_finite() && v[1].is_finite() => {
-                    pts.push([v[0], v[1]])
+                Ok(v) if v.len() >= 2 => {
+                    finite(&v, pts.len(), origin, line_no)?;
+                    too_many(pts.len(), origin, line_no)?;
+                    pts.push(([v[0], v[1]], line_no))
                 }
                 _ => {
                     return Err(ProfileError::new(
@@ -270,17 +283,17 @@ fn read_simpack_sections(text: &str, origin: &str) -> Result<SimpackSections, Pr
 /// Applies the `spline` options to the points in SIMPACK's processing order
 /// (see the module docs); the result is in mm.
 fn apply_spline_options(
-    mut pts: Vec<[f64; 2]>,
+    mut pts: Vec<([f64; 2], usize)>,
     opts: &[(String, f64, usize)],
     origin: &str,
-) -> Result<Vec<[f64; 2]>, ProfileError> {
+) -> Result<Vec<([f64; 2], usize)>, ProfileError> {
     let get = |k: &str| opts.iter().rev().find(|o| o.0 == k).map(|o| o.1);
     // SIMPACK's processing order.
     if let Some(d) = get("point.dist.min") {
         if d > 1e-12 {
-            let mut kept: Vec<[f64; 2]> = Vec::with_capacity(pts.len());
+            let mut kept: Vec<([f64; 2], usize)> = Vec::with_capacity(pts.len());
             for p in &pts {
-                if kept.last().is_none_or(|q| (p[0] - q[0]).abs() > d) {
+                if kept.last().is_none_or(|q| (p.0[0] - q.0[0]).abs() > d) {
                     kept.push(*p);
                 }
             }
@@ -288,36 +301,36 @@ fn apply_spline_options(
         }
     }
     let (sy, sz) = (get("shift.y").unwrap_or(0.0), get("shift.z").unwrap_or(0.0));
-    for p in &mut pts {
+    for (p, _) in &mut pts {
         p[0] += sy;
         p[1] += sz;
     }
     if let Some(rot) = get("rotate") {
         let ang = rot / get("units.ang.f").unwrap_or(1.0);
         let (s, c) = ang.sin_cos();
-        for p in &mut pts {
+        for (p, _) in &mut pts {
             *p = [p[0] * c - p[1] * s, p[0] * s + p[1] * c];
         }
     }
     if let (Some(lo), Some(hi)) = (get("bound.y.min"), get("bound.y.max")) {
         if lo < hi {
-            pts.retain(|p| p[0] >= lo && p[0] <= hi);
+            pts.retain(|(p, _)| p[0] >= lo && p[0] <= hi);
         }
     }
     if let (Some(lo), Some(hi)) = (get("bound.z.min"), get("bound.z.max")) {
         if lo < hi {
-            for p in &mut pts {
+            for (p, _) in &mut pts {
                 p[1] = p[1].clamp(lo, hi);
             }
         }
     }
     if get("mirror.y") == Some(1.0) {
-        for p in &mut pts {
+        for (p, _) in &mut pts {
             p[0] = -p[0];
         }
     }
     if get("mirror.z") == Some(1.0) {
-        for p in &mut pts {
+        for (p, _) in &mut pts {
             p[1] = -p[1];
         }
     }
@@ -333,7 +346,7 @@ fn apply_spline_options(
                 format!("`units.len.f = {f}`: must be > 0"),
             ));
         }
-        for p in &mut pts {
+        for (p, _) in &mut pts {
             p[0] *= 1e3 / f;
             p[1] *= 1e3 / f;
         }
@@ -344,7 +357,7 @@ fn apply_spline_options(
 fn parse_miniprof(text: &str, origin: &str) -> Result<RawProfile, ProfileError> {
     let mut in_data = false;
     let mut saw_columns = false;
-    let mut pts = Vec::new();
+    let (mut pts, mut lines) = (Vec::new(), Vec::new());
     for (i, raw) in text.lines().enumerate() {
         let line_no = i + 1;
         let line = raw.trim().trim_start_matches('"').trim();
@@ -375,7 +388,12 @@ fn parse_miniprof(text: &str, origin: &str) -> Result<RawProfile, ProfileError> 
             .collect();
         let parsed: Result<Vec<f64>, _> = nums.iter().take(2).map(|t| t.parse::<f64>()).collect();
         match parsed {
-            Ok(v) if v.len() == 2 && v[0].is_finite() && v[1].is_finite() => pts.push([v[0], v[1]]),
+            Ok(v) if v.len() == 2 => {
+                finite(&v, pts.len(), origin, line_no)?;
+                too_many(pts.len(), origin, line_no)?;
+                pts.push([v[0], v[1]]);
+                lines.push(line_no);
+            }
             _ => {
                 return Err(ProfileError::new(
                     origin,
@@ -394,12 +412,13 @@ fn parse_miniprof(text: &str, origin: &str) -> Result<RawProfile, ProfileError> 
     }
     Ok(RawProfile {
         points_mm: pts,
+        lines,
         declared: None,
     })
 }
 
 fn parse_csv(text: &str, origin: &str) -> Result<RawProfile, ProfileError> {
-    let mut pts = Vec::new();
+    let (mut pts, mut lines) = (Vec::new(), Vec::new());
     let mut first_data = true;
     for (i, raw) in text.lines().enumerate() {
         let line_no = i + 1;
@@ -413,7 +432,13 @@ fn parse_csv(text: &str, origin: &str) -> Result<RawProfile, ProfileError> {
             .collect();
         let parsed: Result<Vec<f64>, _> = toks.iter().take(2).map(|t| t.parse::<f64>()).collect();
         match parsed {
-            Ok(v) if v.len() == 2 && v[0].is_finite() && v[1].is_finite() => pts.push([v[0], v[1]]),
+            // Not a header: `NaN` and `inf` read as numbers.
+            Ok(v) if v.len() == 2 => {
+                finite(&v, pts.len(), origin, line_no)?;
+                too_many(pts.len(), origin, line_no)?;
+                pts.push([v[0], v[1]]);
+                lines.push(line_no);
+            }
             _ if first_data => {} // a header line
             _ => {
                 return Err(ProfileError::new(
@@ -429,8 +454,98 @@ fn parse_csv(text: &str, origin: &str) -> Result<RawProfile, ProfileError> {
     }
     Ok(RawProfile {
         points_mm: pts,
+        lines,
         declared: None,
     })
+}
+
+/// A point's two numbers are finite (`NaN`, `inf` and `1e999` read as
+/// numbers, but are none).
+fn finite(v: &[f64], read: usize, origin: &str, line: usize) -> Result<(), ProfileError> {
+    match v.iter().take(2).position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(k) => Err(ProfileError::new(
+            origin,
+            Some(line),
+            format!(
+                "point {} ({}): must be {}; got {}",
+                read + 1,
+                ["lateral", "vertical"][k],
+                PROFILE_COORDINATE.text,
+                crate::ranges::shown(v[k], "mm")
+            ),
+        )),
+    }
+}
+
+/// Refuses a point beyond the most a profile may have, as it is read.
+fn too_many(read: usize, origin: &str, line: usize) -> Result<(), ProfileError> {
+    if (read as f64) < PROFILE_POINTS.max {
+        Ok(())
+    } else {
+        Err(ProfileError::new(
+            origin,
+            Some(line),
+            format!(
+                "points (their number): must be {}; this is point {}",
+                PROFILE_POINTS.text,
+                read + 1
+            ),
+        ))
+    }
+}
+
+/// The points as read (mm) within their ranges ([`crate::ranges::profile`]):
+/// each coordinate, the distance from the point before, and the number of
+/// distinct points; the error names the point, its line and the
+/// coordinate.
+fn check_points(raw: &RawProfile, origin: &str) -> Result<(), ProfileError> {
+    let shown = |v: f64| crate::ranges::shown(v * 1e3, "mm");
+    let mut distinct = usize::from(!raw.points_mm.is_empty());
+    for (k, p) in raw.points_mm.iter().enumerate() {
+        let line = raw.lines.get(k).copied();
+        let m = [p[0] * 1e-3, p[1] * 1e-3];
+        for (c, name) in ["lateral", "vertical"].iter().enumerate() {
+            if !PROFILE_COORDINATE.contains(m[c]) {
+                return Err(ProfileError::new(
+                    origin,
+                    line,
+                    format!(
+                        "point {} ({name}): {}",
+                        k + 1,
+                        PROFILE_COORDINATE.message(&shown(m[c]))
+                    ),
+                ));
+            }
+        }
+        if k > 0 {
+            let q = raw.points_mm[k - 1];
+            let d = (p[0] - q[0]).hypot(p[1] - q[1]) * 1e-3;
+            distinct += usize::from(d >= 1e-7);
+            if !PROFILE_STEP.contains(d) {
+                return Err(ProfileError::new(
+                    origin,
+                    line,
+                    format!(
+                        "point {} (distance from the point before): {}, in order along the profile",
+                        k + 1,
+                        PROFILE_STEP.message(&shown(d))
+                    ),
+                ));
+            }
+        }
+    }
+    if (distinct as f64) < PROFILE_POINTS.min {
+        return Err(ProfileError::new(
+            origin,
+            None,
+            format!(
+                "points (their number): {}",
+                PROFILE_POINTS.message(&format!("{distinct} distinct"))
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Orientation and datum checks (see the module docs). Points in m.
@@ -441,11 +556,14 @@ fn orient(
     notes: &mut Vec<String>,
 ) -> Result<(), ProfileError> {
     let n = pts.len();
-    if n < 5 {
+    if (n as f64) < PROFILE_POINTS.min {
         return Err(ProfileError::new(
             origin,
             None,
-            format!("a profile needs at least 5 points; got {n}"),
+            format!(
+                "points (their number): {}",
+                PROFILE_POINTS.message(&n.to_string())
+            ),
         ));
     }
     if pts[0][0] > pts[n - 1][0] {

@@ -58,29 +58,102 @@ pub struct AlertLimit {
     pub source: String,
 }
 
+/// The bands of a level-limits file, read and checked.
+#[derive(Clone, Debug)]
+pub struct Levels {
+    /// Its source, as the file gives it.
+    pub source: String,
+    /// Per band, fastest last: its upper speed and its alert limit, mm.
+    pub bands: Vec<(Speed, f64)>,
+}
+
+/// Reads a level-limits file's text (the shape of
+/// `standards/en13848-5.yaml`): every limit and speed within its range
+/// ([`crate::ranges::degrade`]), the alert limit within its alert range,
+/// each range low to high, the intervention range up to the immediate
+/// action limit, and the bands in increasing speed.
+pub fn parse_levels(text: &str, origin: &str) -> Result<Levels, ConfigError> {
+    use crate::ranges::degrade::{LEVEL_BAND_SPEED, LEVEL_LIMIT_MM};
+    use crate::ranges::shown;
+    let f: LevelFile = parse_yaml(text, origin)?;
+    let mut c = crate::config::Checker::new(origin);
+    for (i, b) in f.bands.iter().enumerate() {
+        c.range(
+            &format!("bands[{i}].up_to"),
+            &LEVEL_BAND_SPEED,
+            b.up_to.0,
+            &shown(b.up_to.0, "m/s"),
+        );
+        let mut mm = |field: String, v: f64| c.range(&field, &LEVEL_LIMIT_MM, v, &shown(v, "mm"));
+        mm(format!("bands[{i}].alert_mm"), b.alert_mm);
+        for (name, r) in [
+            ("alert_range_mm", b.alert_range_mm),
+            ("intervention_range_mm", b.intervention_range_mm),
+        ] {
+            for (j, v) in r.iter().enumerate() {
+                mm(format!("bands[{i}].{name}[{j}]"), *v);
+            }
+        }
+        mm(
+            format!("bands[{i}].immediate_action_mm"),
+            b.immediate_action_mm,
+        );
+    }
+    c.finish()?;
+    if f.bands.is_empty() {
+        return Err(ConfigError::new(
+            origin,
+            "bands",
+            "give at least one speed band",
+        ));
+    }
+    let mut lower = 0.0;
+    for (i, b) in f.bands.iter().enumerate() {
+        let at = |field: &str| format!("bands[{i}].{field}");
+        let [a0, a1] = b.alert_range_mm;
+        let [i0, i1] = b.intervention_range_mm;
+        let bad = if !(a0 <= b.alert_mm && b.alert_mm <= a1) {
+            Some(("alert_mm", "must lie in its alert_range_mm (low to high)"))
+        } else if i0 > i1 {
+            Some(("intervention_range_mm", "must run low to high"))
+        } else if i1 > b.immediate_action_mm {
+            Some((
+                "intervention_range_mm",
+                "must end at or below the immediate_action_mm",
+            ))
+        } else if b.up_to.0 <= lower {
+            Some((
+                "up_to",
+                "must be above the band before's (bands in increasing speed)",
+            ))
+        } else {
+            None
+        };
+        if let Some((field, message)) = bad {
+            return Err(ConfigError::new(origin, at(field), message));
+        }
+        lower = b.up_to.0;
+    }
+    Ok(Levels {
+        source: f.source,
+        bands: f.bands.iter().map(|b| (b.up_to, b.alert_mm)).collect(),
+    })
+}
+
 /// The alert limit of longitudinal level D1 at `speed`.
 pub fn alert_limit(speed: Speed) -> Result<AlertLimit, ConfigError> {
     let (origin, text) = LEVEL_FILE;
-    let f: LevelFile = parse_yaml(text, origin)?;
+    let f = parse_levels(text, origin)?;
     let mut lower = 0.0;
-    for (i, b) in f.bands.iter().enumerate() {
-        if !(b.alert_range_mm[0] <= b.alert_mm && b.alert_mm <= b.alert_range_mm[1])
-            || b.intervention_range_mm[1] > b.immediate_action_mm
-        {
-            return Err(ConfigError::new(
-                origin,
-                format!("bands[{i}].alert_mm"),
-                "must lie in its alert range, below the immediate action limit",
-            ));
-        }
-        if speed.0 <= b.up_to.0 * (1.0 + 1e-12) {
+    for (up_to, alert_mm) in &f.bands {
+        if speed.0 <= up_to.0 * (1.0 + 1e-12) {
             return Ok(AlertLimit {
-                alert_mm: b.alert_mm,
-                band: format!("{:.0} < V <= {:.0} km/h", lower, b.up_to.kmh()),
+                alert_mm: *alert_mm,
+                band: format!("{:.0} < V <= {:.0} km/h", lower, up_to.kmh()),
                 source: f.source.clone(),
             });
         }
-        lower = b.up_to.kmh();
+        lower = up_to.kmh();
     }
     Err(ConfigError::new(
         origin,

@@ -110,17 +110,12 @@ pub struct Options {
 impl Options {
     /// Checks the ranges, naming the field.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        use crate::ranges::{degrade, shown};
         let mut c = crate::config::Checker::new("degrade");
-        if !(self.years.is_finite() && self.years > 0.0 && self.years <= 100.0) {
-            c.fail(
-                "years",
-                format!(
-                    "the horizon must be > 0 and at most 100 years; got {}",
-                    self.years
-                ),
-            );
-        }
-        c.in_range("max_increment", self.max_increment, 1e-6, 5e-3, "m");
+        let (years, inc) = (self.years, self.max_increment);
+        c.range("years", &degrade::YEARS, years, &shown(years, "years"));
+        let inc_mm = shown(inc * 1e3, "mm");
+        c.range("max_increment", &degrade::MAX_INCREMENT, inc, &inc_mm);
         c.finish()
     }
 }

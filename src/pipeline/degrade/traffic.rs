@@ -14,6 +14,7 @@
 
 use crate::config::{ConfigError, parse_yaml};
 use crate::frame::GRAVITY;
+use crate::ranges::degrade::{MGT_PER_YEAR, PASSAGES_PER_DAY};
 use crate::units::Force;
 use crate::vehicle::Vehicle;
 use serde::{Deserialize, Serialize};
@@ -148,12 +149,22 @@ impl Traffic {
             let at = |f: &str| format!("{field}[{i}].{f}");
             let tonnes =
                 tonnes(&e.vehicle, base).map_err(|m| ConfigError::new(origin, at("vehicle"), m))?;
+            let within = |f: &str, r: &crate::ranges::Range, v: f64, unit: &str| {
+                if r.contains(v) {
+                    Ok(v)
+                } else {
+                    let got = crate::ranges::shown(v, unit);
+                    Err(ConfigError::new(origin, at(f), r.message(&got)))
+                }
+            };
             let passages_per_year = match (e.mgt_per_year, e.passages_per_day) {
-                (Some(m), None) if m.is_finite() && m > 0.0 => {
+                (Some(m), None) => {
+                    let m = within("mgt_per_year", &MGT_PER_YEAR, m, "MGT/year")?;
                     words.push(format!("{m} MGT/year of {}", e.vehicle));
                     m * 1e6 / tonnes
                 }
-                (None, Some(p)) if p.is_finite() && p > 0.0 => {
+                (None, Some(p)) => {
+                    let p = within("passages_per_day", &PASSAGES_PER_DAY, p, "per day")?;
                     words.push(format!("{p} passages/day of {}", e.vehicle));
                     p * 365.0
                 }
@@ -169,13 +180,6 @@ impl Traffic {
                         origin,
                         at("mgt_per_year"),
                         "give mgt_per_year or passages_per_day",
-                    ));
-                }
-                _ => {
-                    return Err(ConfigError::new(
-                        origin,
-                        at("mgt_per_year"),
-                        "the tonnage or passages must be > 0",
                     ));
                 }
             };

@@ -21,7 +21,11 @@
 //!    and its measured-layout CSV in `OUT/sites/` (`NAME.yaml`,
 //!    `NAME-voids.csv`): `voidtrack assess OUT/sites/NAME.yaml` assesses that
 //!    site alone, with the same numbers. A site whose row or readings are
-//!    bad ([`input`]) is *not assessed*, with the reason; the others go on;
+//!    bad ([`input`]) is *not assessed*, with the reason; the others go on.
+//!    The files the rows name (standard, limits, track, vehicle; and those
+//!    of a `sites_dir`'s site files) are read first, before anything is
+//!    written: a missing or bad one is the route's error (exit 2) naming
+//!    the route file, the row's site and the column;
 //! 2. every site's cases are planned as `assess` plans them
 //!    ([`super::site::plan_site`]) and merged into one plan: case ids are
 //!    the hash of the case's content alone ([`super::plan`]), so a case that
@@ -54,11 +58,11 @@ use super::results::{Prior, prior_result, read_results};
 use super::site::{Assessment, Site, SitePlan, plan_site};
 use super::stages::{OnStage, Stage};
 use super::sweep::{Shard, SweepSummary, simulate};
-use crate::config::{ConfigError, check_name, parse_yaml};
+use crate::config::{ConfigError, check_name, excerpt, parse_yaml};
 use crate::reduce::reduce;
 use crate::report::route::{ActionSite, RouteReport, RouteRow, RouteVerdict};
 use crate::units::Length;
-use input::{DEFAULT_MAX_GAP_MM, SiteReadings, read_readings, read_sites};
+use input::{DEFAULT_MAX_GAP_MM, SiteReadings, SiteRow, read_readings, read_sites};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::{BTreeMap, HashSet};
@@ -311,6 +315,7 @@ fn read_csv_sites(route: &Route, out: &Path) -> Result<Vec<ReadSite>, PipelineEr
     let (rtext, rorigin) = read(readings_arg)?;
     let rows = read_sites(&stext, &sorigin)?;
     let (mut readings, orphans) = read_readings(&rtext, &rorigin, route.max_gap_mm())?;
+    check_row_references(route, &rows, &sorigin)?;
     let dir = sites_dir(out);
     std::fs::create_dir_all(&dir).map_err(|e| crate::fsio::FileError::new(&dir, e))?;
     let mut seen: BTreeMap<String, usize> = BTreeMap::new();
@@ -409,6 +414,20 @@ fn site_mapping(
     map
 }
 
+/// The files a site file of `sites_dir` names, resolved relative to it
+/// and read before anything runs (as [`check_row_references`]).
+fn check_site_references(site: &Site) -> Result<(), PipelineError> {
+    let f = &site.file;
+    for (key, arg) in REFERENCES
+        .iter()
+        .zip([&f.standard, &f.limits, &f.track, &f.vehicle])
+    {
+        check_reference(key, arg, site.base_dir.as_deref())
+            .map_err(|e| ConfigError::new(&site.origin, *key, e.to_string()))?;
+    }
+    Ok(())
+}
+
 /// The site files of `sites_dir`, in name order.
 fn read_dir_sites(route: &Route) -> Result<Vec<ReadSite>, PipelineError> {
     let dir = route.path(route.file.sites_dir.as_deref().unwrap_or_default());
@@ -426,6 +445,9 @@ fn read_dir_sites(route: &Route) -> Result<Vec<ReadSite>, PipelineError> {
             .file_stem()
             .map_or(String::new(), |s| s.to_string_lossy().into_owned());
         let state = Site::resolve(&origin).map_err(|e| e.to_string());
+        if let Ok(site) = &state {
+            check_site_references(site)?;
+        }
         let name = state.as_ref().map_or(stem, |s| s.file.site.clone());
         let state = state.and_then(|s| match seen.insert(name.clone(), origin.clone()) {
             Some(first) => Err(format!("{origin}: site `{name}` again (first in {first})")),
@@ -436,39 +458,81 @@ fn read_dir_sites(route: &Route) -> Result<Vec<ReadSite>, PipelineError> {
     Ok(sites)
 }
 
+/// The site fields that name a file (or a built-in), in the order they
+/// are checked.
+const REFERENCES: [&str; 4] = ["standard", "limits", "track", "vehicle"];
+
+/// The file of site field `key` (one of [`REFERENCES`]) given as `arg`,
+/// resolved relative to `base` and read as that kind of file; a
+/// `load:FORCE` vehicle names no file.
+fn check_reference(key: &str, arg: &str, base: Option<&Path>) -> Result<(), PipelineError> {
+    use crate::case::CaseError;
+    use crate::embedded::{Kind, resolve_in};
+    let kind = match key {
+        "standard" => Kind::Standard,
+        "limits" => Kind::Limits,
+        "track" => Kind::Track,
+        _ if arg.starts_with("load:") => return Ok(()),
+        _ => Kind::Vehicle,
+    };
+    let src = resolve_in(kind, arg, base)?;
+    match kind {
+        Kind::Standard => drop(crate::standards::Standard::load(&src)?),
+        Kind::Limits => drop(crate::verdict::Limits::load(&src)?),
+        Kind::Track => drop(crate::track::TrackParams::from_yaml(
+            &src.text,
+            &src.origin,
+        )?),
+        _ => drop(
+            crate::vehicle::Vehicle::from_yaml(&src.text, &src.origin).map_err(CaseError::from)?,
+        ),
+    }
+    Ok(())
+}
+
 /// The files the route's `defaults` name (standard, limits, track,
 /// vehicle), resolved and read before any site is read or written: a bad
 /// default is the route's error (exit 2), not every site's.
 fn check_defaults(route: &Route) -> Result<(), PipelineError> {
-    use crate::case::CaseError;
-    use crate::embedded::{Kind, resolve_in};
-    let base = Some(route.base_dir.as_path());
-    for (key, kind) in [
-        ("standard", Kind::Standard),
-        ("limits", Kind::Limits),
-        ("track", Kind::Track),
-        ("vehicle", Kind::Vehicle),
-    ] {
+    for key in REFERENCES {
         let Some(arg) = route.file.defaults.get(key).and_then(|v| v.as_str()) else {
             continue;
         };
-        if key == "vehicle" && arg.starts_with("load:") {
-            continue;
-        }
-        let src = resolve_in(kind, arg, base).map_err(|e| {
+        check_reference(key, arg, Some(&route.base_dir)).map_err(|e| {
             ConfigError::new(&route.origin, format!("defaults.{key}"), e.to_string())
         })?;
-        match kind {
-            Kind::Standard => drop(crate::standards::Standard::load(&src)?),
-            Kind::Limits => drop(crate::verdict::Limits::load(&src)?),
-            Kind::Track => drop(crate::track::TrackParams::from_yaml(
-                &src.text,
-                &src.origin,
-            )?),
-            _ => drop(
-                crate::vehicle::Vehicle::from_yaml(&src.text, &src.origin)
-                    .map_err(CaseError::from)?,
-            ),
+    }
+    Ok(())
+}
+
+/// The files every row of the sites CSV names in its own cells
+/// (standard, limits, track, vehicle), resolved and read before anything
+/// is written: a missing or bad file is the route's error (exit 2) naming
+/// the route file, the row (line and site) and the column, not a site
+/// found "not assessed" after the others' sweep. Each distinct file is
+/// read once.
+fn check_row_references(
+    route: &Route,
+    rows: &[SiteRow],
+    sorigin: &str,
+) -> Result<(), PipelineError> {
+    let mut done: HashSet<(&str, &str)> = HashSet::new();
+    for row in rows {
+        for key in REFERENCES {
+            let Some(arg) = row.cells.get(key) else {
+                continue;
+            };
+            if !done.insert((key, arg.as_str())) {
+                continue;
+            }
+            check_reference(key, arg, Some(&route.base_dir)).map_err(|e| {
+                let column = row.columns.get(key).copied().unwrap_or(0);
+                ConfigError::new(
+                    &route.origin,
+                    format!("sites[{}].{key}", excerpt(&row.site)),
+                    format!("{sorigin}, line {}, column {column} ({key}): {e}", row.line),
+                )
+            })?;
         }
     }
     Ok(())

@@ -109,13 +109,46 @@ pub fn parse_yaml<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, Co
     }
     let de = serde_yaml::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
+        // A text that is not YAML at all is that error, not the first
+        // field the typed reader happened to meet before the syntax error
+        // (a study with a YAML error is not "unknown field `study`").
+        if let Err(syntax) = serde_yaml::from_str::<serde_yaml::Value>(text)
+            && !syntax.to_string().starts_with("duplicate")
+        {
+            return ConfigError::new(origin, ".", format!("not valid YAML: {syntax}"));
+        }
+        let mut path = e.path().to_string();
         let inner = e.into_inner();
         let mut message = inner.to_string();
         // serde_yaml appends " at line L column C" to its messages; keep it,
         // it helps, but make the unknown-field message read as a sentence.
         if message.starts_with("unknown field") {
             message = message.replace(", expected", "; allowed fields are");
+            // A key that is no field name is a line of some other file
+            // (`track: /etc/shadow`): it is not quoted.
+            let key = path.rsplit('.').next().unwrap_or_default();
+            let plausible = key.len() <= MAX_NAME_LEN
+                && key
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_-[]".contains(c));
+            if !plausible {
+                let allowed = message
+                    .split_once("; allowed fields are")
+                    .map_or(String::new(), |(_, a)| format!("; allowed fields are{a}"));
+                path = path.rsplit_once('.').map_or(".".into(), |(p, _)| p.to_string());
+                message = format!(
+                    "a key that is no field name (not shown: is this the right kind of file?){allowed}"
+                );
+            }
+        } else if path == "." && message.starts_with("invalid type: string") {
+            // The whole document is one string: a file of another kind,
+            // whose text is not quoted.
+            let expected = message
+                .split_once(", expected")
+                .map_or(String::new(), |(_, x)| format!(", expected{x}"));
+            message = format!(
+                "the file is text, not YAML fields (not shown: is this the right kind of file?){expected}"
+            );
         }
         ConfigError::new(origin, path, message)
     })

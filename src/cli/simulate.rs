@@ -277,6 +277,13 @@ pub fn run(args: SimulateArgs) -> anyhow::Result<Verdict> {
     // Flags override the file.
     args.apply_to(&mut case);
     case.validate("simulate")?;
+    // The output folder before the run, not after it.
+    if args.out.exists() && !args.out.is_dir() {
+        bail!(
+            "{}: exists and is not a folder: give the case's results a folder (--out)",
+            args.out.display()
+        );
+    }
     let out = run_case(&case, base.as_deref())?;
     out.write(&args.out, case.outputs.histories)?;
     print_case(&case, &out.summary);

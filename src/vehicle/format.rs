@@ -214,6 +214,16 @@ fn in_range(c: &mut Checker, path: &str, range: &Range, value: f64, unit: &str) 
     c.range(path, range, value, &shown(value, unit));
 }
 
+/// A damper's damping: above 0 and within its range, with one message
+/// either way (the range's text says "> 0 for a damper").
+fn damper_damping(c: &mut Checker, path: &str, value: f64, unit: &str) {
+    if value > 0.0 {
+        in_range(c, path, &r::DAMPING, value, unit);
+    } else {
+        c.fail(path, r::DAMPING.message(&shown(value, unit)));
+    }
+}
+
 /// The three coordinates of a point at `path` in their ranges.
 fn check_point(c: &mut Checker, path: &str, p: &[Length; 3]) {
     for (k, range) in [&r::X, &r::Y, &r::Z].into_iter().enumerate() {
@@ -732,8 +742,7 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
             forbid(c, p, "clearance", &s.clearance, t);
             forbid(c, p, "engages", &s.engages, t);
             let d = quantity(c, &damping_path, &s.damping, Dimension::Damping, true, t)?;
-            c.positive(&damping_path, d, "Ns/m");
-            in_range(c, &damping_path, &r::DAMPING, d, "Ns/m");
+            damper_damping(c, &damping_path, d, "Ns/m");
             let after_path = format!("{p}.damping_after_blow_off");
             let after = quantity(
                 c,
@@ -830,8 +839,7 @@ fn element_kind(c: &mut Checker, p: &str, s: &ElementSpec) -> Option<ElementKind
                 true,
                 t,
             )?;
-            c.positive(&damping_path, d, "Nms/rad");
-            in_range(c, &damping_path, &r::DAMPING, d, "Nms/rad");
+            damper_damping(c, &damping_path, d, "Nms/rad");
             Some(ElementKind::RotationalDamper { damping: d })
         }
     }

@@ -414,3 +414,156 @@ fn a_site_row_naming_a_missing_or_bad_file_stops_the_route_before_anything_is_wr
         assert!(!out.exists(), "{what}: wrote {}", out.display());
     }
 }
+
+// ------------------------------------------------------- class 5, again
+
+/// Runs `args` in `dir`: (exit code, stderr).
+fn run_in(dir: &Path, args: &[&str]) -> (Option<i32>, String) {
+    let out = voidtrack().current_dir(dir).args(args).output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn the_class_5_examples_of_issue_13_say_what_happened() {
+    // Each example of the issue's class 5 ("errors that say what
+    // happened") through the binary: exit 2, the file and field named,
+    // nothing misleading, no line of a file that is not an input quoted.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let base = "vehicle: class91\nspeed: 100 mph\nsleepers: 30\nmax_work: 1e9\n";
+    let write = |name: &str, text: &str| std::fs::write(d.join(name), text).unwrap();
+    // A password-file-like text and a plain text given as a track.
+    write(
+        "shadow",
+        "root:$6$SECRETHASH:19000:0:99999:7:::\ndaemon:*:19000:0:99999:7:::\n",
+    );
+    write("notes.txt", "SECRETLINE of some notes\nand another\n");
+    write("a-file", "x");
+    let cases: Vec<(&str, String, Vec<&str>, Vec<&str>)> = vec![
+        // (what, case text, must contain, must not contain)
+        (
+            "a track that is a password file",
+            format!("{base}track: shadow\n"),
+            vec!["shadow", "not shown"],
+            vec!["SECRETHASH", "root:"],
+        ),
+        (
+            "a track that is a text file",
+            format!("{base}track: notes.txt\n"),
+            vec!["notes.txt", "not shown"],
+            vec!["SECRETLINE"],
+        ),
+        (
+            "sleepers: 0",
+            base.replace("sleepers: 30", "sleepers: 0"),
+            vec!["`sleepers`", "5 to 2000"],
+            vec!["18446744073709551615", "does not exist"],
+        ),
+        (
+            "a bare ballast stiffness",
+            format!("{base}ballast_stiffness: 60\n"),
+            vec![
+                "`ballast_stiffness`",
+                "1 to 1000 kN/mm",
+                "got 0.00006 kN/mm",
+            ],
+            vec!["`sleepers`", "0.0000599999"],
+        ),
+    ];
+    for (k, (what, text, must, must_not)) in cases.iter().enumerate() {
+        let name = format!("case-{k}.yaml");
+        write(&name, text);
+        let (code, err) = run_in(d, &["simulate", &name, "--out", &format!("out-{k}")]);
+        assert_eq!(code, Some(2), "{what}: {err}");
+        // The file at fault: the case, or the track it names.
+        if !what.starts_with("a track") {
+            assert!(err.contains(&name), "{what}: {err}");
+        }
+        for m in must {
+            assert!(err.contains(m), "{what}: no {m:?} in {err}");
+        }
+        for m in must_not {
+            assert!(!err.contains(m), "{what}: {m:?} in {err}");
+        }
+        assert!(!d.join(format!("out-{k}")).exists(), "{what}");
+    }
+    // A study with a YAML error is that error, not "unknown field `study`".
+    write(
+        "study.yaml",
+        "study: s\ncase: {vehicle: class91\nlayouts: [{name: a, pattern: SVS}]\n",
+    );
+    let (code, err) = run_in(d, &["simulate", "study.yaml", "--out", "o"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("study.yaml") && err.contains("not valid YAML"),
+        "{err}"
+    );
+    assert!(!err.contains("unknown field"), "{err}");
+    // A 100 mm gap is inside the 0 to 100 mm the message gives.
+    let check = |gap: &str| {
+        run_in(
+            d,
+            &[
+                "check",
+                "--standard",
+                "network-rail",
+                "--layout",
+                "SSVSS",
+                "--radius",
+                "tangent",
+                "--line-speed",
+                "90mph",
+                "--void-gap",
+                gap,
+            ],
+        )
+    };
+    assert_eq!(check("100mm").0, Some(0));
+    let (code, err) = check("100.001mm");
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("0 to 100 mm") && err.contains("got 100.001 mm"),
+        "{err}"
+    );
+    // --out onto a file: refused before the run, "File exists" once at most.
+    write("case-ok.yaml", base);
+    let t0 = Instant::now();
+    let (code, err) = run_in(d, &["simulate", "case-ok.yaml", "--out", "a-file"]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("a-file") && err.contains("not a folder"),
+        "{err}"
+    );
+    assert!(err.matches("File exists").count() <= 1, "{err}");
+    assert!(
+        t0.elapsed() < Duration::from_secs(3),
+        "ran first: {:?}",
+        t0.elapsed()
+    );
+    assert_eq!(std::fs::read_to_string(d.join("a-file")).unwrap(), "x");
+}
+
+#[test]
+fn a_negative_damping_is_one_message() {
+    let class91 = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/vehicles/class91.yaml"),
+    )
+    .unwrap();
+    for bad in ["-50 kNs/m", "0 kNs/m"] {
+        let text = class91.replacen("damping: 50 kNs/m", &format!("damping: {bad}"), 1);
+        let e = voidtrack::vehicle::Vehicle::from_yaml(&text, "v.yaml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("v.yaml") && e.contains(".damping`"),
+            "{bad}: {e}"
+        );
+        assert!(e.contains("> 0 for a damper"), "{bad}: {e}");
+        // One message: not "must be > 0 ...; and field ...: must be 0 to ...".
+        assert_eq!(e.matches("must").count(), 1, "{bad}: {e}");
+        assert!(!e.contains("; and "), "{bad}: {e}");
+    }
+}

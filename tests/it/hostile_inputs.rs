@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 use voidtrack::contact::profile::{ProfileKind, ReadOptions, parse_profile, read_profile};
 use voidtrack::pipeline::degrade::Traffic;
 use voidtrack::pipeline::degrade::level::{LEVEL_FILE, parse_levels};
-use voidtrack::ranges::{Range, degrade};
+use voidtrack::ranges::{Range, degrade, shown};
 
 /// Values just outside `r` (in its own unit), and meaningless ones.
 fn beyond(r: &Range) -> Vec<String> {
@@ -566,4 +566,58 @@ fn a_negative_damping_is_one_message() {
         assert_eq!(e.matches("must").count(), 1, "{bad}: {e}");
         assert!(!e.contains("; and "), "{bad}: {e}");
     }
+}
+
+/// The README's table of the shipped settlement laws' parameters with
+/// their documented ranges (`standards/settlement-laws.yaml`).
+fn law_table() -> String {
+    let laws = voidtrack::pipeline::degrade::Laws::shipped();
+    let mut out = String::from("| law | parameter | value | allowed |\n|---|---|---|---|\n");
+    for law in &laws.laws {
+        for (name, p) in &law.parameters {
+            let unit = if p.unit == "-" { "" } else { p.unit.as_str() };
+            let [lo, hi] = p.range;
+            out.push_str(&format!(
+                "| `{}` | `{name}` | {} | {} to {} |\n",
+                law.name,
+                shown(p.value, unit),
+                shown(lo, ""),
+                shown(hi, unit)
+            ));
+        }
+    }
+    out
+}
+
+#[test]
+fn every_settlement_law_parameter_is_listed_and_refused_outside_its_range() {
+    let readme = include_str!("../../README.md");
+    assert!(
+        readme.contains(&law_table()),
+        "README.md's table of settlement-law parameters differs from standards/settlement-laws.yaml; put this table there:\n{}",
+        law_table()
+    );
+    let (origin, text) = voidtrack::pipeline::degrade::law::LAWS_FILE;
+    let doc: serde_yaml::Value = serde_yaml::from_str(text).unwrap();
+    let laws = voidtrack::pipeline::degrade::Laws::shipped();
+    let mut n = 0;
+    for (i, law) in laws.laws.iter().enumerate() {
+        for (name, p) in &law.parameters {
+            let span = (p.range[1] - p.range[0]).max(p.range[1].abs()).max(1e-12);
+            for v in [p.range[0] - 0.5 * span, p.range[1] + 0.5 * span, f64::NAN] {
+                let mut d = doc.clone();
+                d["laws"][i]["parameters"][name.as_str()]["value"] = serde_yaml::Value::from(v);
+                let e = voidtrack::pipeline::degrade::Laws::parse(
+                    &serde_yaml::to_string(&d).unwrap(),
+                    "laws.yaml",
+                )
+                .expect_err(&format!("{origin}: {} {name} = {v} accepted", law.name))
+                .to_string();
+                let field = format!("`laws[{i}].parameters.{name}.value`");
+                assert!(e.contains("laws.yaml") && e.contains(&field), "{e}");
+                n += 1;
+            }
+        }
+    }
+    assert!(n >= 45, "{n} law mutations");
 }

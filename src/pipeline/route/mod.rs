@@ -410,9 +410,28 @@ fn site_mapping(
             }
         }
     }
+    // The profiles of the defaults' (or the row's) `case:` likewise.
+    if let Some(serde_yaml::Value::Mapping(case)) = map.get_mut("case") {
+        for key in PROFILES.map(|(k, _)| k) {
+            if let Some(v) = case.get(key).and_then(|v| v.as_str()) {
+                let p = route.path(v);
+                if p.is_file()
+                    && let Ok(abs) = std::fs::canonicalize(&p)
+                {
+                    case.insert(key.into(), abs.display().to_string().into());
+                }
+            }
+        }
+    }
     map.insert("layout".into(), format!("{name}-voids.csv").into());
     map
 }
+
+/// The profile fields of a site's `case:`, with their kinds.
+const PROFILES: [(&str, crate::contact::ProfileKind); 2] = [
+    ("wheel_profile", crate::contact::ProfileKind::Wheel),
+    ("rail_profile", crate::contact::ProfileKind::Rail),
+];
 
 /// The files a site file of `sites_dir` names, resolved relative to it
 /// and read before anything runs (as [`check_row_references`]).
@@ -501,6 +520,24 @@ fn check_defaults(route: &Route) -> Result<(), PipelineError> {
         check_reference(key, arg, Some(&route.base_dir)).map_err(|e| {
             ConfigError::new(&route.origin, format!("defaults.{key}"), e.to_string())
         })?;
+    }
+    // The measured (or built-in) profiles of the defaults' `case:`: a file
+    // beside the route, else a built-in name or a path as given.
+    if let Some(serde_yaml::Value::Mapping(case)) = route.file.defaults.get("case") {
+        for (key, kind) in PROFILES {
+            let Some(arg) = case.get(key).and_then(|v| v.as_str()) else {
+                continue;
+            };
+            let p = route.path(arg);
+            let arg = if p.is_file() {
+                p.display().to_string()
+            } else {
+                arg.to_string()
+            };
+            crate::contact::profile::resolve_profile(&arg, kind).map_err(|e| {
+                ConfigError::new(&route.origin, format!("defaults.case.{key}"), e.to_string())
+            })?;
+        }
     }
     Ok(())
 }
@@ -806,6 +843,44 @@ pub fn verdict_of(a: &Assessment) -> RouteVerdict {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The profiles of a route's default `case:` are read before anything
+    /// runs (a bad one is the route's error naming `defaults.case.*`), and
+    /// a profile file beside the route is given to the site files (which
+    /// live in `OUT/sites/`) as an absolute path.
+    #[test]
+    fn a_routes_default_profiles_are_checked_and_made_absolute() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let text = |wheel: &str| {
+            format!(
+                "route: r\nsites: s.csv\nreadings: r.csv\ndefaults:\n  vehicle: class91\n  case: {{wheel_profile: {wheel}, rail_profile: uic60}}\n"
+            )
+        };
+        let bad = Route::parse(&text("no-such-wheel"), "r.yaml", d).unwrap();
+        let e = check_defaults(&bad).unwrap_err().to_string();
+        assert!(
+            e.contains("r.yaml")
+                && e.contains("defaults.case.wheel_profile")
+                && e.contains("no-such-wheel"),
+            "{e}"
+        );
+        let good = Route::parse(&text("s1002"), "r.yaml", d).unwrap();
+        check_defaults(&good).unwrap();
+        std::fs::write(d.join("worn.csv"), "y,z\n").unwrap();
+        let rel = Route::parse(&text("worn.csv"), "r.yaml", d).unwrap();
+        let map = site_mapping(&rel, &BTreeMap::new(), "s1");
+        let case = map.get("case").and_then(|c| c.as_mapping()).unwrap();
+        let wheel = case.get("wheel_profile").and_then(|v| v.as_str()).unwrap();
+        assert!(
+            Path::new(wheel).is_absolute() && wheel.ends_with("worn.csv"),
+            "{wheel}"
+        );
+        assert_eq!(
+            case.get("rail_profile").and_then(|v| v.as_str()),
+            Some("uic60")
+        );
+    }
 
     #[test]
     fn route_files_need_either_the_two_csvs_or_a_folder() {

@@ -4,9 +4,11 @@ use super::Verdict;
 use std::path::{Path, PathBuf};
 use voidtrack::pipeline::degrade::setup::{Options, from_site};
 use voidtrack::pipeline::degrade::study::{self, Flags};
+use voidtrack::pipeline::degrade::vary::{self, Variability};
 use voidtrack::pipeline::degrade::{NextRestriction, Outcome, Traffic, output};
 use voidtrack::pipeline::plan::Study;
 use voidtrack::pipeline::site::Site;
+use voidtrack::pipeline::sweep::Shard;
 use voidtrack::units::Length;
 
 /// Arguments of `voidtrack degrade`.
@@ -31,6 +33,14 @@ pub struct DegradeArgs {
     /// Output folder (default: degrade-SITE)
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Random ballast stiffness per sleeper end, e.g. cov=0.3,samples=20,seed=1 (over the
+    /// section's `support_variability`): the times to intervention as P10/P50/P90
+    #[arg(long)]
+    pub variability: Option<String>,
+    /// Run only the variability samples of shard K/N (i mod N = K-1) into OUT/samples; a rerun
+    /// without --shard runs what is left and reports
+    #[arg(long)]
+    pub shard: Option<String>,
     /// Print one JSON object instead of the readable summary
     #[arg(long)]
     pub json: bool,
@@ -55,6 +65,7 @@ pub fn next_restriction(site: &Site, t: &str) -> anyhow::Result<NextRestriction>
         &site.origin,
         site.base_dir.as_deref(),
         Some(traffic(t)?),
+        None,
         None,
         None,
         None,
@@ -121,6 +132,19 @@ pub fn run_study(
 pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
     let traffic = a.traffic.as_deref().map(traffic).transpose()?;
     let inc = max_increment(&a)?;
+    let variability = a
+        .variability
+        .as_deref()
+        .map(Variability::parse_flag)
+        .transpose()?;
+    let shard: Option<Shard> = a
+        .shard
+        .as_deref()
+        .map(|s| {
+            s.parse()
+                .map_err(|e: String| anyhow::anyhow!("--shard: {e}"))
+        })
+        .transpose()?;
     if let Some(study) = Study::from_argument(Path::new(&a.site))? {
         let out = a
             .out
@@ -131,7 +155,11 @@ pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
             years: a.years,
             law: a.law.clone(),
             max_increment: inc,
+            variability,
         };
+        if shard.is_some() {
+            anyhow::bail!("--shard applies to a site's variability samples, not to a study");
+        }
         let outcomes = run_study(&study, &flags, &out, !a.json)?;
         if a.json {
             let v = serde_json::json!({"study": study.file.study, "degradations": outcomes});
@@ -148,20 +176,31 @@ pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
         a.years,
         a.law.clone(),
         inc,
+        variability,
     )?;
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(format!("degrade-{}", site.file.site)));
+    if let Some(shard) = shard {
+        return run_shard(&site, &options, &out, shard, a.json);
+    }
     let mut d = from_site(&site, &options)?;
     let started = std::time::Instant::now();
-    let o = d.run(&mut |step, mgt| {
+    let mut o = d.run(&mut |step, mgt| {
         eprintln!(
             "degrade {}: step {step} at {mgt:.2} MGT ({:.1} s)",
             site.file.site,
             started.elapsed().as_secs_f64()
         );
     })?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("degrade-{}", site.file.site)));
+    vary::attach(&site, &options, &d, &mut o, &out, &|i| {
+        eprintln!(
+            "degrade {}: variability sample {i} done ({:.1} s)",
+            site.file.site,
+            started.elapsed().as_secs_f64()
+        );
+    })?;
     let positions: Vec<f64> = d.stretch.positions();
     output::write(&out, &o, &positions)?;
     if a.json {
@@ -170,6 +209,81 @@ pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
         print(&o, &out);
     }
     Ok(Verdict::Pass)
+}
+
+/// `degrade --shard K/N`: the shard's variability samples only.
+fn run_shard(
+    site: &Site,
+    options: &Options,
+    out: &Path,
+    shard: Shard,
+    json: bool,
+) -> anyhow::Result<Verdict> {
+    let Some(v) = &options.variability else {
+        anyhow::bail!(
+            "--shard runs the support variability samples: give --variability (e.g. cov=0.3,samples=20,seed=1) or `support_variability:` in the site's `degradation:` section"
+        );
+    };
+    let started = std::time::Instant::now();
+    let r = vary::run_samples(site, options, v, out, shard, &|i| {
+        eprintln!(
+            "degrade {}: variability sample {i} done ({:.1} s)",
+            site.file.site,
+            started.elapsed().as_secs_f64()
+        );
+    })?;
+    let finished: Vec<usize> = r.samples.iter().map(|s| s.sample).collect();
+    if json {
+        let v = serde_json::json!({"site": site.file.site, "shard": shard.to_string(),
+            "samples": v.samples, "ran": r.ran, "finished": finished});
+        say!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        say!(
+            "site {}: shard {shard} of the {} variability samples: {} finished ({} run now) in {}; rerun without --shard to collect them",
+            site.file.site,
+            v.samples,
+            finished.len(),
+            r.ran,
+            out.join(vary::SAMPLES_DIR).display()
+        );
+    }
+    Ok(Verdict::Pass)
+}
+
+fn when(p: &Option<vary::When>) -> String {
+    p.map_or_else(
+        || "beyond the horizon".into(),
+        |w| format!("{:.2} y ({:.1} MGT)", w.years, w.mgt),
+    )
+}
+
+fn print_variability(v: &vary::VariabilitySummary) {
+    say!(
+        "support variability: ballast stiffness cov {} per sleeper end, {} samples (seed {}; {} run now); P10 / P50 / P90:",
+        v.cov,
+        v.samples,
+        v.seed,
+        v.ran
+    );
+    let line = |what: &str, p: &vary::Percentiles| {
+        say!(
+            "  {what}: {} / {} / {} ({} of {} samples within the horizon)",
+            when(&p.p10),
+            when(&p.p50),
+            when(&p.p90),
+            p.reached,
+            v.samples
+        );
+    };
+    for s in &v.first_ineffective {
+        line(
+            &format!("sleeper {} at the void threshold", s.sleeper),
+            &s.percentiles,
+        );
+    }
+    line("standard breached at line speed", &v.standard_breach);
+    line("engineering limit exceeded", &v.limit_exceeded);
+    line("longitudinal level alert", &v.level_alert);
 }
 
 fn date(e: &Option<voidtrack::pipeline::degrade::Event>) -> String {
@@ -216,5 +330,8 @@ fn print(o: &Outcome, out: &std::path::Path) {
         o.level_alert_limit_mm,
         date(&o.level_alert)
     );
+    if let Some(v) = &o.variability {
+        print_variability(v);
+    }
     say!("tables and plot in {}", out.display());
 }

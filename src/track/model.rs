@@ -126,6 +126,10 @@ pub struct TrackOptions {
     pub subsystem: Subsystem,
     /// How the rails end vertically at the section's ends.
     pub ends: RailEnds,
+    /// Factor on the vertical ballast stiffness per sleeper end, `[left,
+    /// right]` (support variability); missing sleepers have 1. The
+    /// ballast damping stays the mean stiffness's.
+    pub ballast_factors: Vec<[f64; 2]>,
 }
 
 impl TrackOptions {
@@ -140,7 +144,14 @@ impl TrackOptions {
             gaps: Vec::new(),
             subsystem: Subsystem::Full,
             ends: RailEnds::Pinned,
+            ballast_factors: Vec::new(),
         }
+    }
+
+    /// The vertical ballast stiffness under end `rail` of sleeper `i`, N/m:
+    /// the stiffness times the end's factor.
+    pub fn ballast_stiffness_at(&self, i: usize, rail: usize) -> f64 {
+        self.ballast_stiffness * self.ballast_factors.get(i).map_or(1.0, |f| f[rail])
     }
 }
 
@@ -551,6 +562,19 @@ fn check_options(options: &TrackOptions) -> Result<(), TrackError> {
             options.gaps.len()
         )));
     }
+    if options.ballast_factors.len() > n
+        || options
+            .ballast_factors
+            .iter()
+            .flatten()
+            .any(|f| !(f.is_finite() && *f > 0.0))
+    {
+        return Err(TrackError::Option {
+            what: "the ballast stiffness factors",
+            allowed: format!("at most {n} sleepers, each factor > 0"),
+            got: format!("{} sleepers", options.ballast_factors.len()),
+        });
+    }
     for (i, g) in options.gaps.iter().enumerate() {
         for (r, v) in g.iter().enumerate() {
             if !(v.is_finite() && *v >= 0.0 && *v < 0.1) {
@@ -738,12 +762,7 @@ impl Supports<'_> {
         [km, cm, mm]: [&mut Triplets; 3],
         gravity: &mut [f64],
     ) -> Vec<GapElement> {
-        let (n, kb, a, cb) = (
-            options.sleepers,
-            options.ballast_stiffness,
-            self.seat,
-            self.ballast_damping,
-        );
+        let (n, a, cb) = (options.sleepers, self.seat, self.ballast_damping);
         let (rail_dofs, sleeper_dofs, sleeper_node) =
             (self.rail_dofs, self.sleeper_dofs, self.sleeper_node);
         let pad = &params.pad;
@@ -773,6 +792,7 @@ impl Supports<'_> {
                 add_pads(km, cm, pad, rd, [sy, sz, sr], arm);
 
                 // Ballast under this end.
+                let kb = options.ballast_stiffness_at(i, r);
                 let gap = gap_pair[r];
                 let bdofs = [sz, sr];
                 let bb = [1.0, arm];

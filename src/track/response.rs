@@ -105,7 +105,6 @@ impl TrackModel {
         let node = self.sleeper_node[i];
         let (sy, sz, sr) = (sd(SleeperDof::Y), sd(SleeperDof::Z), sd(SleeperDof::Roll));
         let vel = |d: Option<usize>| v.map_or(0.0, |v| at(v, d));
-        let kb = self.options.ballast_stiffness;
         let cb = self.ballast_damping;
         let lat = &p.ballast.lateral;
         let gaps = self.options.gaps.get(i).copied().unwrap_or([0.0, 0.0]);
@@ -131,6 +130,7 @@ impl TrackModel {
             out.pad_lateral[r] = p.pad.lateral.stiffness.0 * (vr - at(u, sy))
                 + p.pad.lateral.damping.0 * (vrd - vel(sy));
             let g = gaps[r];
+            let kb = self.options.ballast_stiffness_at(i, r);
             out.ballast_vertical[r] = if g > 0.0 {
                 if z_end > g {
                     (kb * (z_end - g) + cb * zd_end).max(0.0)

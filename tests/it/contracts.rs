@@ -326,6 +326,8 @@ fn every_command_keeps_its_name_and_flags() {
                 "--out",
                 "--json",
                 "--help",
+                "--variability",
+                "--shard",
             ],
         ),
     ];
@@ -1480,6 +1482,90 @@ fn degrade_keeps_its_json_fields_files_and_columns() {
     );
     for f in ["degrade.json", "degradation.svg"] {
         assert!(out.join(f).is_file(), "{f}");
+    }
+}
+
+/// What `degrade --variability` (or `support_variability:`) adds to
+/// `degrade --json` (issue 15: the times to intervention as P10/P50/P90 over
+/// the samples; each percentile `{years, mgt}` or null beyond the horizon).
+const DEGRADE_VARIABILITY_JSON_KEYS: &[&str] = &[
+    "variability",
+    "variability.cov",
+    "variability.samples",
+    "variability.seed",
+    "variability.ran",
+    "variability.percentile_rule",
+    "variability.first_ineffective",
+    "variability.standard_breach.p10",
+    "variability.standard_breach.p50",
+    "variability.standard_breach.p90",
+    "variability.standard_breach.reached",
+    "variability.limit_exceeded.p10",
+    "variability.limit_exceeded.p50",
+    "variability.limit_exceeded.p90",
+    "variability.level_alert.p10",
+    "variability.level_alert.p50",
+    "variability.level_alert.p90",
+];
+
+/// The columns of `variability.parquet` and `variability.csv` (one row per
+/// sample and event).
+const VARIABILITY_COLUMNS: &[&str] = &["sample", "steps", "event", "sleeper", "years", "mgt"];
+
+#[test]
+fn degrade_with_variability_adds_percentiles_and_the_sample_table() {
+    let t = tempfile::tempdir().unwrap();
+    let site = t.path().join("small.yaml");
+    std::fs::write(
+        &site,
+        "site: small\nline_speed: 100 mph\nvehicle: \"load:100kN\"\nballast_stiffness: 60 kN/mm\n\
+         layout: SSSSSSSSSVSSSSSSSSSS\ngap: 8 mm\ncase: {sleepers: 36, elements_per_bay: 4}\n",
+    )
+    .unwrap();
+    let out = t.path().join("out");
+    let text = run(
+        &[
+            "degrade",
+            &site.display().to_string(),
+            "--traffic",
+            "20 MGT/year of load:100kN",
+            "--years",
+            "0.05",
+            "--max-increment",
+            "1mm",
+            "--variability",
+            "cov=0.3,samples=2,seed=1",
+            "--out",
+            &out.display().to_string(),
+            "--json",
+        ],
+        &[0],
+    );
+    let keys = json_keys(&text);
+    for k in DEGRADE_JSON_KEYS
+        .iter()
+        .chain(DEGRADE_VARIABILITY_JSON_KEYS)
+    {
+        assert!(
+            keys.contains(*k),
+            "degrade --variability --json lacks `{k}`: {keys:?}"
+        );
+    }
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["variability"]["samples"], 2, "{text}");
+    same(
+        "variability.csv",
+        csv_columns(&out.join("variability.csv")),
+        VARIABILITY_COLUMNS,
+    );
+    same(
+        "variability.parquet",
+        parquet_columns(&out.join("variability.parquet")),
+        VARIABILITY_COLUMNS,
+    );
+    for i in 0..2 {
+        let f = out.join(format!("samples/sample-000{i}.json"));
+        assert!(f.is_file(), "{}", f.display());
     }
 }
 

@@ -26,6 +26,7 @@ fn degrade(layout: &str, gap_mm: f64, law: &str, years: f64, mgt: f64, inc_mm: f
         law: Some(law.into()),
         max_increment: inc_mm * 1e-3,
         case: Default::default(),
+        variability: None,
     };
     from_site(&site, &o).unwrap().run(&mut |_, _| {}).unwrap()
 }
@@ -169,6 +170,7 @@ fn tonnage_to_threshold(inc_mm: f64) -> Vec<(usize, f64)> {
         law: Some("varandas-2014".into()),
         max_increment: inc_mm * 1e-3,
         case: Default::default(),
+        variability: None,
     };
     let o = from_site(&site, &o).unwrap().run(&mut |_, _| {}).unwrap();
     o.first_ineffective
@@ -247,6 +249,7 @@ fn a_study_runs_the_loop_of_each_voided_case_as_that_case_s_site() {
         law: None,
         max_increment: 1e-3,
         case: Default::default(),
+        variability: None,
     };
     let expected = from_site(&same, &o).unwrap().run(&mut |_, _| {}).unwrap();
     let (a, b) = (&got[0].1, &expected);
@@ -286,4 +289,186 @@ fn a_study_runs_the_loop_of_each_voided_case_as_that_case_s_site() {
     )
     .unwrap();
     assert_eq!(j["steps"], a.steps);
+}
+
+// Support variability (issue 15: `support_variability: {cov, samples,
+// seed}`, the samples cases of a sweep).
+
+use voidtrack::pipeline::degrade::vary::{self, Variability};
+use voidtrack::pipeline::sweep::Shard;
+
+fn options(mgt: f64, years: f64, inc_mm: f64) -> Options {
+    Options {
+        traffic: Some(Traffic::parse_text(&format!("{mgt} MGT/year of load:100kN")).unwrap()),
+        years,
+        law: Some("varandas-2014".into()),
+        max_increment: inc_mm * 1e-3,
+        case: Default::default(),
+        variability: None,
+    }
+}
+
+#[test]
+fn a_stiffer_sleeper_end_attracts_load_and_settles_faster_than_its_neighbours() {
+    // Sound track, one end (sleeper 9, left) on ballast twice as stiff as
+    // the rest: it carries more of the axle load than its neighbours and
+    // than the other end of its sleeper, and its ballast settles faster.
+    let site = Site::parse(&site_text(SOUND, 0.0), "small.yaml", None).unwrap();
+    let mut d = from_site(&site, &options(20.0, 0.05, 0.3)).unwrap();
+    let n = d.runners[0].1.sleepers();
+    let (j, i) = (9, d.offset + 9);
+    let mut f = vec![[1.0; 2]; n];
+    f[i][0] = 2.0;
+    d.set_factors(f);
+    let o = d.run(&mut |_, _| {}).unwrap();
+    assert!(o.steps >= 2, "{} steps", o.steps);
+    let (r0, r1) = (&o.records[0], &o.records[2.min(o.steps)]);
+    let force = |j: usize, r: usize| r0.force[j][r];
+    for (k, rail) in [(j - 1, 0), (j + 1, 0), (j, 1)] {
+        assert!(
+            force(j, 0) > 1.1 * force(k, rail),
+            "stiff end {} N vs sleeper {k} rail {rail} {} N",
+            force(j, 0),
+            force(k, rail)
+        );
+        let ds = |j: usize, r: usize| r1.settlement[j][r] - r0.settlement[j][r];
+        assert!(
+            ds(j, 0) > 1.1 * ds(k, rail),
+            "stiff end settled {} m, sleeper {k} rail {rail} {} m",
+            ds(j, 0),
+            ds(k, rail)
+        );
+    }
+}
+
+/// The one-void site with a 0.15 mm void threshold (its neighbours reach
+/// it within a few hundred passages).
+fn thin_site(dir: &Path) -> Site {
+    let standard =
+        voidtrack::embedded::built_in(voidtrack::embedded::Kind::Standard, "network-rail")
+            .unwrap()
+            .text
+            .replace("void_gap: 7 mm", "void_gap: 0.15 mm");
+    std::fs::write(dir.join("thin.yaml"), standard).unwrap();
+    let text = site_text(ONE_VOID, 4.0).replace("standard: network-rail", "standard: thin.yaml");
+    Site::parse(&text, "small.yaml", Some(dir.to_path_buf())).unwrap()
+}
+
+#[test]
+fn variability_samples_are_seeded_and_a_killed_run_resumes_to_the_same_result() {
+    let t = tempfile::tempdir().unwrap();
+    let site = thin_site(t.path());
+    let o = options(20.0, 0.01 / 20.0, 0.2);
+    let v = Variability {
+        cov: 0.3,
+        samples: 3,
+        seed: 1,
+    };
+    let none = &|_| {};
+    // Uninterrupted.
+    let whole = t.path().join("whole");
+    let a = vary::run_samples(&site, &o, &v, &whole, Shard::ALL, none).unwrap();
+    assert_eq!((a.ran, a.samples.len()), (3, 3));
+    let reached =
+        |s: &vary::SampleOutcome| s.first_ineffective.iter().filter(|f| f.mgt > 0.0).count();
+    assert!(a.samples.iter().all(|s| reached(s) > 0), "{:?}", a.samples);
+    // Samples differ from each other (their own factors).
+    assert_ne!(
+        a.samples[0].first_ineffective,
+        a.samples[1].first_ineffective
+    );
+    // Interrupted: samples 0 and 2 finished (shard 1/2), sample 2's file
+    // then left by another build (its key differs), and the rerun.
+    let cut = t.path().join("cut");
+    let b = vary::run_samples(&site, &o, &v, &cut, Shard { index: 1, count: 2 }, none).unwrap();
+    assert_eq!(
+        b.samples.iter().map(|s| s.sample).collect::<Vec<_>>(),
+        [0, 2]
+    );
+    let f2 = vary::sample_file(&cut, 2);
+    let stale =
+        std::fs::read_to_string(&f2)
+            .unwrap()
+            .replacen("\"key\": \"", "\"key\": \"stale", 1);
+    std::fs::write(&f2, stale).unwrap();
+    let modified = std::fs::metadata(vary::sample_file(&cut, 0))
+        .unwrap()
+        .modified()
+        .unwrap();
+    let c = vary::run_samples(&site, &o, &v, &cut, Shard::ALL, none).unwrap();
+    assert_eq!(c.ran, 2, "samples 1 and 2 run again, 0 kept");
+    assert_eq!(
+        std::fs::metadata(vary::sample_file(&cut, 0))
+            .unwrap()
+            .modified()
+            .unwrap(),
+        modified
+    );
+    assert_eq!(c.samples, a.samples);
+    let rate = 20.0;
+    let (sa, sc) = (
+        vary::summary(&v, &a, 20, rate),
+        vary::summary(&v, &c, 20, rate),
+    );
+    assert_eq!(sa.first_ineffective, sc.first_ineffective);
+    assert_eq!(
+        (sa.standard_breach, sa.level_alert),
+        (sc.standard_breach, sc.level_alert)
+    );
+    for i in 0..3 {
+        assert_eq!(
+            std::fs::read_to_string(vary::sample_file(&whole, i)).unwrap(),
+            std::fs::read_to_string(vary::sample_file(&cut, i)).unwrap()
+        );
+    }
+    // Another seed, other samples.
+    let v2 = Variability { seed: 2, ..v };
+    let other = vary::run_samples(
+        &site,
+        &o,
+        &Variability { samples: 1, ..v2 },
+        &t.path().join("other"),
+        Shard::ALL,
+        none,
+    )
+    .unwrap();
+    assert_ne!(other.samples[0].factors, a.samples[0].factors);
+    assert_ne!(
+        other.samples[0].first_ineffective,
+        a.samples[0].first_ineffective
+    );
+}
+
+#[test]
+fn bad_variability_is_named_with_its_file_and_field() {
+    let t = tempfile::tempdir().unwrap();
+    let text = site_text(SOUND, 0.0)
+        + "degradation: {support_variability: {cov: 2, samples: 20, seed: 1}}\n";
+    std::fs::write(t.path().join("small.yaml"), text).unwrap();
+    let (code, _, err) = cli(&["degrade", "small.yaml"], t.path());
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("small.yaml")
+            && err.contains("degradation.support_variability.cov")
+            && err.contains("between 0 and 1"),
+        "{err}"
+    );
+    std::fs::write(t.path().join("sound.yaml"), site_text(SOUND, 0.0)).unwrap();
+    let (code, _, err) = cli(
+        &[
+            "degrade",
+            "sound.yaml",
+            "--variability",
+            "cov=0.3,samples=0",
+        ],
+        t.path(),
+    );
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("--variability") && err.contains("variability.samples"),
+        "{err}"
+    );
+    let (code, _, err) = cli(&["degrade", "sound.yaml", "--shard", "1/2"], t.path());
+    assert_ne!(code, 0, "{err}");
+    assert!(err.contains("--variability"), "{err}");
 }

@@ -433,36 +433,87 @@ impl Law {
         if forces.is_empty() || passages <= 0.0 {
             return 0.0;
         }
+        self.increment_prepared(&self.prepare(h, forces), passages)
+    }
+
+    /// What [`Law::increment`] needs of `h` and `forces` whatever the
+    /// number of passages.
+    pub fn prepare(&self, h: &EndHistory, forces: &[f64]) -> Prepared {
+        if forces.is_empty() {
+            return Prepared::Nothing;
+        }
         match self.kind {
-            Kind::Varandas {
-                alpha,
-                beta,
-                gamma,
-                s_ref,
-            } => {
+            Kind::Varandas { alpha, beta, .. } => {
                 let top = forces.iter().copied().fold(0.0, f64::max);
                 let e = alpha + 1.0;
                 let scaled = |f: f64| (f / self.force_ref).powf(e);
-                h.bands(top, forces)
-                    .into_iter()
-                    .map(|(a, b, h0)| {
-                        let c = forces.iter().filter(|&&g| g >= b).count() as f64;
-                        if c == 0.0 {
-                            return 0.0;
-                        }
-                        c * (scaled(b) - scaled(a)) * power_sum(1.0 + h0, c, passages, beta)
-                    })
-                    .sum::<f64>()
-                    * gamma
-                    / s_ref
+                Prepared::Bands(
+                    h.bands(top, forces)
+                        .into_iter()
+                        .filter_map(|(a, b, h0)| {
+                            let c = forces.iter().filter(|&&g| g >= b).count() as f64;
+                            (c > 0.0).then(|| {
+                                (
+                                    c * (scaled(b) - scaled(a)),
+                                    PowerSum::new(1.0 + h0, c, beta),
+                                )
+                            })
+                        })
+                        .collect(),
+                )
             }
-            _ => {
-                let phi = forces.iter().map(|&f| self.factor(f)).sum::<f64>() / forces.len() as f64;
-                let dn = passages * forces.len() as f64;
-                phi * (self.cycle_curve(h.cycles + dn) - self.cycle_curve(h.cycles))
-            }
+            _ => Prepared::Hardening {
+                phi: forces.iter().map(|&f| self.factor(f)).sum::<f64>() / forces.len() as f64,
+                axles: forces.len() as f64,
+                cycles: h.cycles,
+            },
         }
     }
+
+    /// [`Law::increment`] over `passages` passages from what
+    /// [`Law::prepare`] kept: the same arithmetic in the same order.
+    pub fn increment_prepared(&self, p: &Prepared, passages: f64) -> f64 {
+        if passages <= 0.0 {
+            return 0.0;
+        }
+        match (p, self.kind) {
+            (Prepared::Nothing, _) => 0.0,
+            (Prepared::Bands(bands), Kind::Varandas { gamma, s_ref, .. }) => {
+                bands.iter().map(|(w, ps)| w * ps.at(passages)).sum::<f64>() * gamma / s_ref
+            }
+            (&Prepared::Hardening { phi, axles, cycles }, _) => {
+                let dn = passages * axles;
+                phi * (self.cycle_curve(cycles + dn) - self.cycle_curve(cycles))
+            }
+            (Prepared::Bands(_), _) => unreachable!("bands are prepared by a Varandas law"),
+        }
+    }
+}
+
+/// One end's law for one vehicle's axle forces over a step, prepared for
+/// many block lengths ([`Law::prepare`]): what [`Law::increment`] computes
+/// from the history and the forces before it looks at the number of
+/// passages. The step length's bisection evaluates the increment of every
+/// end some fifty times with the same history and forces; preparing it
+/// once builds the Varandas bands (a sort over every amplitude carried)
+/// once instead of at each evaluation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Prepared {
+    /// No forces: no settlement.
+    Nothing,
+    /// The Varandas law: per band with `c > 0`, its weight `c ((b/F₀)^e −
+    /// (a/F₀)^e)` and its power sum in `1 + h₀ + c p`, ascending.
+    Bands(Vec<(f64, PowerSum)>),
+    /// A time-hardening law: the mean force factor, the axles and the
+    /// cycles carried.
+    Hardening {
+        /// Mean `φ` of the axles.
+        phi: f64,
+        /// Axles per passage.
+        axles: f64,
+        /// Cycles carried.
+        cycles: f64,
+    },
 }
 
 /// `Σ_{p=0..P−1} (n0 + c p)^(−γ)` for real `P`: exact while
@@ -490,9 +541,100 @@ pub fn power_sum(n0: f64, c: f64, passages: f64, gamma: f64) -> f64 {
     s
 }
 
+/// [`power_sum`] for one `(n0, c, γ)` and many `P`: the terms summed
+/// one by one and `a^(1−γ)` of the midpoint integral kept, so that an
+/// evaluation costs at most two `powf`; the same arithmetic in the same
+/// order as [`power_sum`], so the same bits.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PowerSum {
+    n0: f64,
+    c: f64,
+    gamma: f64,
+    /// Terms summed exactly (before the midpoint integral), at most.
+    exact: usize,
+    /// `prefix[k]`: the sum of the first `k` terms, `k = 0..=exact`.
+    prefix: Vec<f64>,
+    /// `a = n0 + c (exact − ½)`: `a^(1−γ)`, or `a` itself when `γ = 1`.
+    a_term: f64,
+}
+
+impl PowerSum {
+    /// Prepares `Σ_{p=0..P−1} (n0 + c p)^(−γ)`.
+    pub fn new(n0: f64, c: f64, gamma: f64) -> PowerSum {
+        let exact = ((EXACT_RATIO * c - n0) / c).ceil().max(0.0) as usize;
+        let mut prefix = Vec::with_capacity(exact + 1);
+        let mut acc: f64 = std::iter::empty::<f64>().sum();
+        prefix.push(acc);
+        for p in 0..exact {
+            acc += (n0 + c * p as f64).powf(-gamma);
+            prefix.push(acc);
+        }
+        let a = n0 + c * (exact as f64 - 0.5);
+        let a_term = if (1.0 - gamma).abs() < 1e-12 {
+            a
+        } else {
+            a.powf(1.0 - gamma)
+        };
+        PowerSum {
+            n0,
+            c,
+            gamma,
+            exact,
+            prefix,
+            a_term,
+        }
+    }
+
+    /// The sum over `passages` (real) passages: [`power_sum`].
+    pub fn at(&self, passages: f64) -> f64 {
+        let (n0, c, gamma) = (self.n0, self.c, self.gamma);
+        let whole = passages.floor();
+        let exact = self.exact.min(whole as usize);
+        let mut s = self.prefix[exact];
+        let rest = whole - exact as f64;
+        if rest > 0.0 {
+            // Then exact is self.exact: a is the one kept.
+            let b = n0 + c * (whole - 0.5);
+            s += if (1.0 - gamma).abs() < 1e-12 {
+                (b / self.a_term).ln() / c
+            } else {
+                (b.powf(1.0 - gamma) - self.a_term) / ((1.0 - gamma) * c)
+            };
+        }
+        let frac = passages - whole;
+        if frac > 0.0 {
+            s += frac * (n0 + c * whole).powf(-gamma);
+        }
+        s
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_prepared_power_sum_gives_the_same_bits() {
+        for gamma in [0.82, 0.5, 1.0] {
+            for (n0, c) in [
+                (1.0, 1.0),
+                (1.0, 44.0),
+                (30.5, 8.0),
+                (2.0e4, 44.0),
+                (1e7, 3.0),
+            ] {
+                let p = PowerSum::new(n0, c, gamma);
+                for passages in [0.0, 0.3, 1.0, 2.5, 63.0, 64.7, 65.0, 1000.25, 3.7e6] {
+                    let (a, b) = (p.at(passages), power_sum(n0, c, passages, gamma));
+                    assert_eq!(
+                        a.to_bits(),
+                        b.to_bits(),
+                        "{n0} {c} {passages} {gamma}: {a} {b}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn the_shipped_laws_load_and_the_default_is_one_of_them() {

@@ -87,6 +87,7 @@ mod run;
 pub mod setup;
 pub mod study;
 pub mod traffic;
+pub mod vary;
 
 pub use law::{Law, Laws};
 pub use traffic::Traffic;
@@ -98,7 +99,7 @@ use crate::units::Speed;
 use crate::verdict::Limits;
 use passage::Runner;
 use rest::Beam;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use traffic::Stream;
 
 /// The default bound on the differential settlement increment of a step:
@@ -174,6 +175,9 @@ pub struct Degradation {
     pub max_increment: f64,
     /// The rest-state beam of a rail.
     pub beam: Beam,
+    /// Ballast stiffness factor per section sleeper end `[left, right]`
+    /// (empty: 1 everywhere; [`vary`]).
+    pub factors: Vec<[f64; 2]>,
 }
 
 /// The state at the start of a step, over the stretch.
@@ -226,7 +230,7 @@ pub struct SleeperState {
 }
 
 /// A sleeper's first date at the void threshold.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FirstIneffective {
     /// Index in the stretch.
     pub sleeper: usize,
@@ -237,7 +241,7 @@ pub struct FirstIneffective {
 }
 
 /// A predicted date.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Event {
     /// Years from now.
     pub years: f64,
@@ -282,6 +286,10 @@ pub struct Outcome {
     pub limit_exceeded: Option<Event>,
     /// The longitudinal level first exceeds the EN 13848-5 alert limit.
     pub level_alert: Option<Event>,
+    /// With support variability: the times to intervention over the
+    /// samples ([`vary`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub variability: Option<vary::VariabilitySummary>,
     /// The records of the steps (tables and plot).
     #[serde(skip)]
     pub records: Vec<StepRecord>,

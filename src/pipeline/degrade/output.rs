@@ -150,6 +150,7 @@ pub(super) fn outcome(d: &Degradation, records: Vec<StepRecord>) -> Result<Outco
         standard_breach,
         limit_exceeded,
         level_alert,
+        variability: None,
         records,
     })
 }

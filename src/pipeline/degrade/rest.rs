@@ -17,7 +17,8 @@
 //! settlement `s_i = s` gives `w_i = s + P/k` everywhere (the free beam
 //! translates without bending): no gap, a flat rest line. The rail pad is
 //! left out (stiff in series with the ballast: 0.01 mm under the self
-//! weight).
+//! weight). Under support variability ([`super::vary`]) end `i`'s spring
+//! is `f_i k` and its rest line `w_i − P/(f_i k)`.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -51,11 +52,22 @@ impl Beam {
     /// The rest state over ballast settled by `s` (m, down positive, one
     /// per sleeper end of this rail).
     pub fn rest(&self, s: &[f64]) -> Rest {
+        self.rest_varied(s, &[])
+    }
+
+    /// The rest state with the ballast stiffness of end `i` multiplied by
+    /// `factors[i]` (1 where `factors` is shorter): the rest line is then
+    /// the rail's position less each end's own self-weight compression
+    /// `P/(f_i k)`.
+    pub fn rest_varied(&self, s: &[f64], factors: &[f64]) -> Rest {
         let n = s.len();
+        let k: Vec<f64> = (0..n)
+            .map(|i| self.ballast * factors.get(i).copied().unwrap_or(1.0))
+            .collect();
         let mut active = vec![true; n];
         let mut w = vec![0.0; n];
         for _ in 0..MAX_ITERATIONS {
-            w = self.solve(s, &active);
+            w = self.solve(s, &k, &active);
             let mut changed = false;
             for i in 0..n {
                 let on = w[i] > s[i];
@@ -77,15 +89,15 @@ impl Beam {
                 break;
             }
         }
-        let sound = self.weight / self.ballast;
         Rest {
             gaps: (0..n).map(|i| (s[i] - w[i]).max(0.0)).collect(),
-            line: w.iter().map(|w| w - sound).collect(),
+            line: (0..n).map(|i| w[i] - self.weight / k[i]).collect(),
         }
     }
 
-    /// The beam's deflection with the ballast springs of `active` ends.
-    fn solve(&self, s: &[f64], active: &[bool]) -> Vec<f64> {
+    /// The beam's deflection with the ballast springs (stiffness `kb` per
+    /// end) of `active` ends.
+    fn solve(&self, s: &[f64], kb: &[f64], active: &[bool]) -> Vec<f64> {
         let n = s.len();
         let dofs = 2 * n;
         let mut k = DMatrix::<f64>::zeros(dofs, dofs);
@@ -109,8 +121,8 @@ impl Beam {
         for i in 0..n {
             f[2 * i] += self.weight;
             if active[i] {
-                k[(2 * i, 2 * i)] += self.ballast;
-                f[2 * i] += self.ballast * s[i];
+                k[(2 * i, 2 * i)] += kb[i];
+                f[2 * i] += kb[i] * s[i];
             }
         }
         let u = k

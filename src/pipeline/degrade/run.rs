@@ -1,6 +1,6 @@
 //! The closed loop: settle, hang, run, settle.
 
-use super::law::{EndHistory, Law};
+use super::law::{EndHistory, Law, Prepared};
 use super::level::deviation;
 use super::passage::Passage;
 use super::rest::Beam;
@@ -17,7 +17,8 @@ pub const MAX_STEPS: usize = 2000;
 /// whole passages.
 const WHOLE_BELOW: f64 = 1000.0;
 
-/// Bisection iterations for the step length.
+/// The step length is found to a bracket of the remaining tonnage over
+/// `2^BISECTIONS` (what this many bisections give; [`largest_within`]).
 const BISECTIONS: usize = 48;
 
 /// The state of the site: settlement and history per sleeper end of the
@@ -40,14 +41,14 @@ pub(super) fn run_loop(
         s: vec![[0.0; 2]; n],
         h: vec![[EndHistory::default(), EndHistory::default()]; n],
     };
-    initial_settlement(&d.beam, &d.stretch, d.offset, &mut st.s);
+    initial_settlement(&d.beam, &d.factors, &d.stretch, d.offset, &mut st.s);
     let horizon = d.years * d.traffic.mgt_per_year();
     let (off, len) = (d.offset, d.stretch.len());
     let mut mgt = 0.0;
     let mut records = Vec::new();
     let mut pending: Option<Pending> = None;
     loop {
-        let (gaps, line) = rest_state(&d.beam, &st.s);
+        let (gaps, line) = rest_state(&d.beam, &d.factors, &st.s);
         let mut passages = Vec::with_capacity(d.runners.len());
         for (_, r) in d.runners.iter_mut() {
             passages.push(r.passage(&gaps, &line)?);
@@ -56,10 +57,10 @@ pub(super) fn run_loop(
         let mut inner = Vec::new();
         let (gaps, line) = match pending.take() {
             Some(p) => {
-                let c = correct(&d.law, &d.beam, p, &peaks, (off, len));
+                let c = correct(&d.law, (&d.beam, &d.factors), p, &peaks, (off, len));
                 st = c.0;
                 inner = c.1;
-                rest_state(&d.beam, &st.s)
+                rest_state(&d.beam, &d.factors, &st.s)
             }
             None => (gaps, line),
         };
@@ -151,7 +152,7 @@ fn apply(law: &Law, st: &mut State, peaks: &[&Peaks], per: &[f64]) {
 /// sleeper, length) at the inner block ends, with their tonnage.
 fn correct(
     law: &Law,
-    beam: &Beam,
+    (beam, factors): (&Beam, &[[f64; 2]]),
     p: Pending,
     end: &[&Peaks],
     (off, len): (usize, usize),
@@ -198,7 +199,7 @@ fn correct(
         let refs: Vec<&Peaks> = mid.iter().collect();
         apply(law, &mut st, &refs, &per);
         if m + 2 < edges.len() {
-            let (gaps, _) = rest_state(beam, &st.s);
+            let (gaps, _) = rest_state(beam, factors, &st.s);
             let at = p.mgt + p.step * w[1];
             inner.push((at, gaps[off..off + len].to_vec()));
         }
@@ -217,13 +218,19 @@ fn one_passage(streams: &[&Stream]) -> f64 {
 /// The settlement that reproduces the measured gaps at rest: the measured
 /// gap under both ends of each voided sleeper, corrected (three fixed-point
 /// passes) for the sag of the rail it hangs from.
-fn initial_settlement(beam: &Beam, stretch: &Layout, offset: usize, s: &mut [[f64; 2]]) {
+fn initial_settlement(
+    beam: &Beam,
+    factors: &[[f64; 2]],
+    stretch: &Layout,
+    offset: usize,
+    s: &mut [[f64; 2]],
+) {
     let measured: Vec<f64> = stretch.sleepers().iter().map(|x| x.gap.0).collect();
     for (j, g) in measured.iter().enumerate() {
         s[offset + j] = [*g; 2];
     }
     for _ in 0..3 {
-        let (gaps, _) = rest_state(beam, s);
+        let (gaps, _) = rest_state(beam, factors, s);
         for (j, g) in measured.iter().enumerate() {
             if *g > 0.0 {
                 for r in 0..2 {
@@ -236,8 +243,13 @@ fn initial_settlement(beam: &Beam, stretch: &Layout, offset: usize, s: &mut [[f6
 
 /// The rest gaps and the rail profile (rest line less the far-field
 /// settlement, so that it is zero where the track settled as the median
-/// end) per sleeper and rail.
-pub(super) fn rest_state(beam: &Beam, s: &[[f64; 2]]) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+/// end) per sleeper and rail; `factors`: the ballast stiffness factors per
+/// sleeper end (none: 1).
+pub(super) fn rest_state(
+    beam: &Beam,
+    factors: &[[f64; 2]],
+    s: &[[f64; 2]],
+) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
     let n = s.len();
     let mut gaps = vec![[0.0; 2]; n];
     let mut line = vec![[0.0; 2]; n];
@@ -245,7 +257,8 @@ pub(super) fn rest_state(beam: &Beam, s: &[[f64; 2]]) -> (Vec<[f64; 2]>, Vec<[f6
     let reference = median(&mut all);
     for r in 0..2 {
         let sr: Vec<f64> = s.iter().map(|e| e[r]).collect();
-        let rest = beam.rest(&sr);
+        let fr: Vec<f64> = factors.iter().map(|e| e[r]).collect();
+        let rest = beam.rest_varied(&sr, &fr);
         for i in 0..n {
             gaps[i][r] = rest.gaps[i];
             line[i][r] = rest.line[i] - reference;
@@ -281,16 +294,50 @@ fn passages_in(streams: &[&Stream], mgt_per_year: f64, mgt: f64) -> Vec<f64> {
 /// the monitored zone settles as the median monitored end (the track
 /// beyond the site settles as its typical sleeper).
 fn increments(law: &Law, st: &State, p: &[&Peaks], passages: &[f64]) -> Vec<[f64; 2]> {
-    let n = st.s.len();
-    let monitored = |i: usize| p[0][i][0].len() + p[0][i][1].len() > 0;
+    let monitored: Vec<bool> = (0..st.s.len())
+        .map(|i| p[0][i][0].len() + p[0][i][1].len() > 0)
+        .collect();
+    increments_with(&monitored, passages, |i, r, v, np| {
+        law.increment(&st.h[i][r], &p[v][i][r], np)
+    })
+}
+
+/// The increments of [`increments`] with the law prepared once for the
+/// history and forces of a step, for many block lengths: `prep[i][r][v]`
+/// for end `(i, r)` and vehicle `v` (`None` at unmonitored sleepers).
+fn increments_prepared(
+    law: &Law,
+    prep: &[Option<[Vec<Prepared>; 2]>],
+    monitored: &[bool],
+    passages: &[f64],
+) -> Vec<[f64; 2]> {
+    increments_with(monitored, passages, |i, r, v, np| {
+        let pr = prep[i].as_ref().expect("a monitored end is prepared");
+        if np <= 0.0 {
+            0.0
+        } else {
+            law.increment_prepared(&pr[r][v], np)
+        }
+    })
+}
+
+/// The increments from `mm(i, r, v, passages)`, the settlement in mm at
+/// end `(i, r)` under `passages` passages of vehicle `v`.
+fn increments_with(
+    monitored: &[bool],
+    passages: &[f64],
+    mm: impl Fn(usize, usize, usize, f64) -> f64,
+) -> Vec<[f64; 2]> {
+    let n = monitored.len();
+    let monitored = |i: usize| monitored[i];
     let mut inc = vec![[0.0; 2]; n];
     let mut values = Vec::new();
     for i in (0..n).filter(|&i| monitored(i)) {
         for r in 0..2 {
-            let mm: f64 = p
+            let mm: f64 = passages
                 .iter()
-                .zip(passages)
-                .map(|(q, &np)| law.increment(&st.h[i][r], &q[i][r], np))
+                .enumerate()
+                .map(|(v, &np)| mm(i, r, v, np))
                 .sum();
             inc[i][r] = mm * 1e-3;
             values.push(inc[i][r]);
@@ -313,7 +360,8 @@ fn differential(inc: &[[f64; 2]]) -> f64 {
 
 /// The step, MGT: the whole `remaining` when its differential increment
 /// stays within `bound` (m), else the tonnage that brings it to `bound`
-/// (bisection; the increment grows with the tonnage).
+/// ([`largest_within`]; the increment grows with the tonnage). The laws
+/// are prepared once for the step's histories and forces.
 fn step_length(
     law: &Law,
     st: &State,
@@ -323,26 +371,33 @@ fn step_length(
     remaining: f64,
     bound: f64,
 ) -> f64 {
+    let monitored: Vec<bool> = (0..st.s.len())
+        .map(|i| p[0][i][0].len() + p[0][i][1].len() > 0)
+        .collect();
+    let prep: Vec<Option<[Vec<Prepared>; 2]>> = (0..st.s.len())
+        .map(|i| {
+            monitored[i].then(|| {
+                [0, 1].map(|r| {
+                    p.iter()
+                        .map(|q| law.prepare(&st.h[i][r], &q[i][r]))
+                        .collect()
+                })
+            })
+        })
+        .collect();
     let d = |mgt: f64| {
-        differential(&increments(
+        differential(&increments_prepared(
             law,
-            st,
-            p,
+            &prep,
+            &monitored,
             &passages_in(streams, mgt_per_year, mgt),
         ))
     };
-    if d(remaining) <= bound {
+    let whole = d(remaining);
+    if whole <= bound {
         return remaining;
     }
-    let (mut lo, mut hi) = (0.0, remaining);
-    for _ in 0..BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if d(mid) <= bound {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
+    let lo = largest_within(&d, bound, remaining, whole);
     // A step of at least one passage of the mix, and of whole passages
     // while it is short: the laws count cycles, and a fraction of a
     // passage on young ballast (where the n-th cycle settles as n^-0.82
@@ -355,6 +410,59 @@ fn step_length(
         lo
     };
     step.min(remaining)
+}
+
+/// The largest `x` in `[0, hi]` with `d(x) <= bound` to within a bracket
+/// of `hi / 2^BISECTIONS` (what [`BISECTIONS`] bisections give), for `d`
+/// growing from `d(0) = 0` with `d(hi) = d_hi > bound`: the Illinois variant of
+/// regula falsi (the end that stays twice has its value halved), a
+/// bisection whenever the bracket did not halve over two evaluations.
+/// Each evaluation costs the laws at every end, and this takes about a
+/// fifth of the bisection's evaluations for the same bracket: the step
+/// differs from the bisection's by less than the bracket (3.6e-15 of
+/// the remaining tonnage).
+fn largest_within(d: &dyn Fn(f64) -> f64, bound: f64, hi: f64, d_hi: f64) -> f64 {
+    let width = hi / 2f64.powi(BISECTIONS as i32);
+    let (mut lo, mut hi) = (0.0, hi);
+    // g = d − bound: g(lo) <= 0 < g(hi).
+    let (mut glo, mut ghi) = (-bound, d_hi - bound);
+    let mut kept = 0i32; // > 0: lo kept that many times, < 0: hi kept.
+    let mut last = hi - lo;
+    let mut since = 0;
+    for _ in 0..4 * BISECTIONS {
+        if hi - lo <= width {
+            break;
+        }
+        let mut x = lo + (hi - lo) * (glo / (glo - ghi));
+        if since >= 2 {
+            if hi - lo > 0.5 * last {
+                x = 0.5 * (lo + hi);
+            }
+            last = hi - lo;
+            since = 0;
+        }
+        if !(x > lo && x < hi) {
+            x = 0.5 * (lo + hi);
+        }
+        since += 1;
+        let g = d(x) - bound;
+        if g <= 0.0 {
+            lo = x;
+            glo = g;
+            kept = if kept < 0 { kept - 1 } else { -1 };
+            if kept <= -2 {
+                ghi *= 0.5;
+            }
+        } else {
+            hi = x;
+            ghi = g;
+            kept = if kept > 0 { kept + 1 } else { 1 };
+            if kept >= 2 {
+                glo *= 0.5;
+            }
+        }
+    }
+    lo
 }
 
 /// What a step keeps of the state at its start.
@@ -381,7 +489,8 @@ fn record(
                 .fold(0.0, f64::max);
             force[j][r] = f;
             z[r][j] = if f > 0.0 {
-                st.s[off + j][r] + f / d.beam.ballast
+                let factor = d.factors.get(off + j).map_or(1.0, |e| e[r]);
+                st.s[off + j][r] + f / (d.beam.ballast * factor)
             } else {
                 line[off + j][r]
             };
@@ -439,4 +548,56 @@ fn record(
         all_settlement: st.s.clone(),
         inner,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bisection(d: &dyn Fn(f64) -> f64, bound: f64, hi: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0, hi);
+        for _ in 0..BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            if d(mid) <= bound {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    #[test]
+    fn the_step_search_finds_what_the_bisection_finds_within_its_bracket() {
+        // Smooth, power-law, kinked and stepped increments, as the laws'
+        // (a power sum in whole passages has small jumps).
+        let fs: Vec<Box<dyn Fn(f64) -> f64>> = vec![
+            Box::new(|x| 3.0 * x),
+            Box::new(|x| x.powf(0.18)),
+            Box::new(|x| (x * x).max(0.5 * x)),
+            Box::new(|x| (x * 37.0).floor() / 37.0 + 1e-3 * x),
+            Box::new(|x| 1e-4 * (x * 1e3).powf(1.3)),
+        ];
+        for (k, f) in fs.iter().enumerate() {
+            for (hi, bound) in [(1.0, 0.3), (200.0, 0.05), (7.5, 0.9999)] {
+                if f(hi) <= bound {
+                    continue;
+                }
+                let width = hi / 2f64.powi(BISECTIONS as i32);
+                let calls = std::cell::Cell::new(0);
+                let d = |x: f64| {
+                    calls.set(calls.get() + 1);
+                    f(x)
+                };
+                let a = largest_within(&d, bound, hi, f(hi));
+                let b = bisection(f.as_ref(), bound, hi);
+                assert!(f(a) <= bound, "function {k}: d({a}) > {bound}");
+                assert!(
+                    (a - b).abs() <= width,
+                    "function {k}, hi {hi}: {a} vs the bisection's {b}"
+                );
+                assert!(calls.get() <= 2 * BISECTIONS, "{} calls", calls.get());
+            }
+        }
+    }
 }

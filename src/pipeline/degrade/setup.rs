@@ -5,6 +5,7 @@
 
 use super::passage::Runner;
 use super::traffic::{Traffic, TrafficEntry};
+use super::vary::Variability;
 use super::{Degradation, DegradeError, Laws, beam};
 use crate::config::ConfigError;
 use crate::embedded::Kind;
@@ -24,6 +25,7 @@ use serde::{Deserialize, Serialize};
 ///   law: varandas-2014
 ///   max_increment: 0.1 mm
 ///   case: {elements_per_bay: 4}     # case fields for the loop's passages only
+///   support_variability: {cov: 0.3, samples: 20, seed: 1}   # super::vary
 /// ```
 #[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -43,6 +45,9 @@ pub struct Section {
     /// Case fields for the loop's passages.
     #[serde(default, skip_serializing_if = "serde_yaml::Mapping::is_empty")]
     pub case: serde_yaml::Mapping,
+    /// Random ballast stiffness per sleeper end ([`super::vary`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub support_variability: Option<Variability>,
 }
 
 /// The horizon when neither the flags nor the section give one, years.
@@ -58,7 +63,10 @@ pub const LOOP_CASE: &str = "{elements_per_bay: 4, dt: 4e-4 s}";
 
 impl Options {
     /// The options of `section` (from `origin`) with the flags given over
-    /// them; the traffic's vehicles are relative to `base`.
+    /// them; the traffic's vehicles are relative to `base`. The
+    /// variability is the flag's (checked when parsed) or the section's
+    /// (checked here, naming `origin` and the field).
+    #[allow(clippy::too_many_arguments)]
     pub fn merge(
         section: Option<&Section>,
         origin: &str,
@@ -67,9 +75,13 @@ impl Options {
         years: Option<f64>,
         law: Option<String>,
         max_increment: Option<f64>,
+        variability: Option<Variability>,
     ) -> Result<Options, ConfigError> {
         let empty = Section::default();
         let s = section.unwrap_or(&empty);
+        if let Some(v) = &s.support_variability {
+            v.check(origin, "degradation.support_variability")?;
+        }
         let traffic = match traffic {
             Some(t) => Some(t),
             None if !s.traffic.is_empty() => Some(Traffic::resolve(
@@ -88,6 +100,7 @@ impl Options {
                 .or(s.max_increment.map(|l| l.0))
                 .unwrap_or(super::DEFAULT_MAX_INCREMENT),
             case: s.case.clone(),
+            variability: variability.or(s.support_variability),
         })
     }
 }
@@ -105,6 +118,8 @@ pub struct Options {
     pub max_increment: f64,
     /// Other case fields for the loop's passages (e.g. `dt`, `elements_per_bay`).
     pub case: serde_yaml::Mapping,
+    /// Support variability (none: the mean support only).
+    pub variability: Option<Variability>,
 }
 
 impl Options {
@@ -221,5 +236,6 @@ pub fn from_site(site: &Site, o: &Options) -> Result<Degradation, DegradeError> 
         years: o.years,
         max_increment: o.max_increment,
         beam,
+        factors: Vec::new(),
     })
 }

@@ -136,6 +136,8 @@ pub struct Flags {
     pub law: Option<String>,
     /// `--max-increment`, m.
     pub max_increment: Option<f64>,
+    /// `--variability`.
+    pub variability: Option<super::vary::Variability>,
 }
 
 /// Runs the loop of each of `study`'s sites and writes each one's files
@@ -157,11 +159,14 @@ pub fn run(
             flags.years,
             flags.law.clone(),
             flags.max_increment,
+            flags.variability,
         )?;
         let mut d = from_site(site, &options)?;
         let name = site.file.site.clone();
-        let o = d.run(&mut |step, mgt| progress(&name, step, mgt))?;
-        output::write(&out.join(&name), &o, &d.stretch.positions())?;
+        let mut o = d.run(&mut |step, mgt| progress(&name, step, mgt))?;
+        let dir = out.join(&name);
+        super::vary::attach(site, &options, &d, &mut o, &dir, &|_| {})?;
+        output::write(&dir, &o, &d.stretch.positions())?;
         done.push((s, o));
     }
     Ok(done)

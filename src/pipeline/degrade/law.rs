@@ -493,10 +493,11 @@ impl Law {
 /// One end's law for one vehicle's axle forces over a step, prepared for
 /// many block lengths ([`Law::prepare`]): what [`Law::increment`] computes
 /// from the history and the forces before it looks at the number of
-/// passages. The step length's bisection evaluates the increment of every
-/// end some fifty times with the same history and forces; preparing it
-/// once builds the Varandas bands (a sort over every amplitude carried)
-/// once instead of at each evaluation.
+/// passages. The step length's search evaluates the increment of every
+/// end many times with the same history and forces; preparing it once
+/// builds the Varandas bands (a sort over every amplitude carried) and
+/// their power sums' fixed parts ([`PowerSum`]) once instead of at each
+/// evaluation.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Prepared {
     /// No forces: no settlement.

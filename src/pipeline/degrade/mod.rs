@@ -54,6 +54,10 @@
 //! level over the stretch ([`level`]) first over the EN 13848-5 alert limit
 //! of the line speed's band (`standards/en13848-5.yaml`).
 //!
+//! With `support_variability` ([`vary`]) the loop also runs once per
+//! sample of random ballast stiffness per sleeper end (lognormal, mean 1),
+//! and the dates are summarised as P10/P50/P90 over the samples.
+//!
 //! # The lean passage
 //!
 //! Each passage simulates the whole flexible section (the measured stretch

@@ -417,10 +417,13 @@ fn step_length(
 /// growing from `d(0) = 0` with `d(hi) = d_hi > bound`: the Illinois variant of
 /// regula falsi (the end that stays twice has its value halved), a
 /// bisection whenever the bracket did not halve over two evaluations.
-/// Each evaluation costs the laws at every end, and this takes about a
-/// fifth of the bisection's evaluations for the same bracket: the step
-/// differs from the bisection's by less than the bracket (3.6e-15 of
-/// the remaining tonnage).
+/// Each evaluation costs the laws at every end; this reaches the
+/// bisection's bracket in fewer evaluations where the increment is smooth
+/// in the tonnage (and at most in about twice as many where it is not),
+/// and its step differs from the bisection's by less than the bracket
+/// (3.6e-15 of the remaining tonnage). On the example site over 10 years
+/// the outcome moved by rounding amplified by the loop: the same 115
+/// steps and dates, settlements within 5.3e-5 mm.
 fn largest_within(d: &dyn Fn(f64) -> f64, bound: f64, hi: f64, d_hi: f64) -> f64 {
     let width = hi / 2f64.powi(BISECTIONS as i32);
     let (mut lo, mut hi) = (0.0, hi);

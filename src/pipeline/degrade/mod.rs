@@ -54,6 +54,10 @@
 //! level over the stretch ([`level`]) first over the EN 13848-5 alert limit
 //! of the line speed's band (`standards/en13848-5.yaml`).
 //!
+//! With `support_variability` ([`vary`]) the loop also runs once per
+//! sample of random ballast stiffness per sleeper end (lognormal, mean 1),
+//! and the dates are summarised as P10/P50/P90 over the samples.
+//!
 //! # The lean passage
 //!
 //! Each passage simulates the whole flexible section (the measured stretch
@@ -87,6 +91,7 @@ mod run;
 pub mod setup;
 pub mod study;
 pub mod traffic;
+pub mod vary;
 
 pub use law::{Law, Laws};
 pub use traffic::Traffic;
@@ -98,7 +103,7 @@ use crate::units::Speed;
 use crate::verdict::Limits;
 use passage::Runner;
 use rest::Beam;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use traffic::Stream;
 
 /// The default bound on the differential settlement increment of a step:
@@ -174,6 +179,9 @@ pub struct Degradation {
     pub max_increment: f64,
     /// The rest-state beam of a rail.
     pub beam: Beam,
+    /// Ballast stiffness factor per section sleeper end `[left, right]`
+    /// (empty: 1 everywhere; [`vary`]).
+    pub factors: Vec<[f64; 2]>,
 }
 
 /// The state at the start of a step, over the stretch.
@@ -226,7 +234,7 @@ pub struct SleeperState {
 }
 
 /// A sleeper's first date at the void threshold.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FirstIneffective {
     /// Index in the stretch.
     pub sleeper: usize,
@@ -237,7 +245,7 @@ pub struct FirstIneffective {
 }
 
 /// A predicted date.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Event {
     /// Years from now.
     pub years: f64,
@@ -282,6 +290,10 @@ pub struct Outcome {
     pub limit_exceeded: Option<Event>,
     /// The longitudinal level first exceeds the EN 13848-5 alert limit.
     pub level_alert: Option<Event>,
+    /// With support variability: the times to intervention over the
+    /// samples ([`vary`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub variability: Option<vary::VariabilitySummary>,
     /// The records of the steps (tables and plot).
     #[serde(skip)]
     pub records: Vec<StepRecord>,

@@ -63,7 +63,7 @@
 //! Three things make it the section's continuation and not merely a
 //! spring:
 //!
-//! - **its foundation is the section's equivalent** ([`continuation`]):
+//! - **its foundation is the section's equivalent** ([`section_compliance`]):
 //!   the modulus whose infinite beam has the discrete section's mean
 //!   compliance under a wheel, not the seats' stiffness smeared over the
 //!   spacing (7.6 % stiffer: a step of 0.06 mm in the level under a
@@ -73,7 +73,7 @@
 //!   `∫ N Nᵀ dx`), not as a spring lumped at the end node, which left the
 //!   end bay 7 % softer than the section's;
 //! - **the end has the continuation's mass and damping** condensed on its
-//!   static modes ([`add_elastic_ends`]), and a wheel beyond the end rides
+//!   static modes ([`Winkler::mode_integrals`]), and a wheel beyond the end rides
 //!   on the continuation's moving mass (`solver::support`), so that a wheel leaving the section's dynamic
 //!   track does not ring on a massless, undamped spring.
 //!
@@ -410,11 +410,12 @@ const CALIBRATION_POSITIONS: usize = 16;
 /// of the rail under a unit force on each rail (a wheelset), with the
 /// rail's local compliance inside its element, averaged over 16 positions
 /// evenly spread over the middle bay of a sound, pinned section of 24
-/// sleepers with the section's rail elements and ballast stiffness.
+/// sleepers with the section's rail elements and (mean) ballast stiffness.
 pub fn section_compliance(params: &TrackParams, options: &TrackOptions) -> Result<f64, TrackError> {
     let sound = TrackOptions {
         sleepers: CALIBRATION_SLEEPERS,
         gaps: Vec::new(),
+        ballast_factors: Vec::new(),
         ends: RailEnds::Pinned,
         ..options.clone()
     };

@@ -34,6 +34,7 @@ pub mod params;
 pub mod receptance;
 pub mod response;
 pub mod statics;
+mod supports;
 
 pub use model::{RailEnds, Subsystem, TrackError, TrackModel, TrackOptions};
 pub use params::TrackParams;

@@ -126,6 +126,7 @@ fn degrade_refuses_a_traffic_horizon_or_step_bound_outside_its_range_at_once() {
         Some(degrade::YEARS.max * 1.01),
         None,
         None,
+        None,
     )
     .unwrap()
     .validate()

@@ -622,3 +622,22 @@ fn every_settlement_law_parameter_is_listed_and_refused_outside_its_range() {
     }
     assert!(n >= 45, "{n} law mutations");
 }
+
+/// Issue 13, class 5: "a legal `dt: 1e-3 s` fails on a default the user
+/// never wrote". The documented range of `dt` holds 1 ms, so a case that
+/// asks for it runs, at that step, through the binary (exit 0).
+#[test]
+fn a_legal_coarse_time_step_is_honoured() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(
+        d.join("coarse.yaml"),
+        "vehicle: class91\nspeed: 100 mph\nsleepers: 30\ndt: 1e-3 s\n",
+    )
+    .unwrap();
+    let (code, err) = run_in(d, &["simulate", "coarse.yaml", "--out", "o"]);
+    assert_eq!(code, Some(0), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("o/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["dt_s"].as_f64(), Some(1e-3), "{summary}");
+}

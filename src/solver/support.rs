@@ -57,7 +57,7 @@ pub(crate) struct MovingSupport {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct SupportState {
     /// Displacement (down), m.
-    pub(crate) u: f64,
+    u: f64,
     v: f64,
     a: f64,
 }

@@ -103,7 +103,7 @@
 //! is at the section's mean level within 0.01 %.
 
 use super::beam::PlanarBeam;
-use super::model::{RailDof, TrackError, TrackModel, TrackOptions};
+use super::model::{RailDof, TrackError, TrackModel, TrackOptions, element_w_dofs};
 use super::params::TrackParams;
 use crate::frame::{GRAVITY, Rail};
 use crate::sparse::{SpdFactor, Triplets};
@@ -453,8 +453,8 @@ pub fn section_compliance(params: &TrackParams, options: &TrackOptions) -> Resul
 /// so that the end responds to a load at the frequencies of a wheel's
 /// bounce as the continuing track does, not as a massless, undamped spring
 /// (the static solution is unchanged); the half bay between the end node
-/// and the last sleeper adds its support's share `(m' − m_r) s/2`,
-/// `c' s/2` at the end node.
+/// and the last sleeper carries the continuation's foundation on the
+/// section's own elements ([`half_bays`]).
 pub(super) fn add_elastic_ends(
     [km, cm, mm]: [&mut Triplets; 3],
     gravity: &mut [f64],
@@ -543,13 +543,7 @@ fn half_bays(
                 }
             }
             for r in 0..2 {
-                let (d1, d2) = (&rail_dofs[el][r], &rail_dofs[el + 1][r]);
-                let dofs = [
-                    d1[RailDof::W as usize],
-                    d1[RailDof::PsiW as usize],
-                    d2[RailDof::W as usize],
-                    d2[RailDof::PsiW as usize],
-                ];
+                let dofs = element_w_dofs(rail_dofs, el, r);
                 for (dof, n) in dofs.iter().zip(n1) {
                     if let Some(dof) = dof {
                         gravity[*dof] += preload * n;

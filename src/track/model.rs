@@ -724,12 +724,7 @@ fn add_rails(
     for e in 0..n_nodes - 1 {
         for r in 0..2 {
             let (d1, d2) = (&rail_dofs[e][r], &rail_dofs[e + 1][r]);
-            let wd = [
-                d1[RailDof::W as usize],
-                d1[RailDof::PsiW as usize],
-                d2[RailDof::W as usize],
-                d2[RailDof::PsiW as usize],
-            ];
+            let wd = element_w_dofs(rail_dofs, e, r);
             km.add_block(&wd, kv);
             mm.add_block(&wd, mv);
             for (d, f) in wd.iter().zip(grav_e) {
@@ -764,6 +759,21 @@ fn to_arr4(m: &nalgebra::Matrix4<f64>) -> [[f64; 4]; 4] {
 
 fn to_arr2(m: &nalgebra::Matrix2<f64>) -> [[f64; 2]; 2] {
     [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]]
+}
+
+/// The vertical DOFs `[w₁, ψ_w₁, w₂, ψ_w₂]` of rail element `e` of rail `r`.
+pub(super) fn element_w_dofs(
+    rail_dofs: &[[[Option<usize>; 5]; 2]],
+    e: usize,
+    r: usize,
+) -> [Option<usize>; 4] {
+    let (d1, d2) = (&rail_dofs[e][r], &rail_dofs[e + 1][r]);
+    [
+        d1[RailDof::W as usize],
+        d1[RailDof::PsiW as usize],
+        d2[RailDof::W as usize],
+        d2[RailDof::PsiW as usize],
+    ]
 }
 
 pub(super) fn add_diag(t: &mut Triplets, d: Option<usize>, v: f64) {

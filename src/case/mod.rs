@@ -213,10 +213,10 @@ pub struct CaseFile {
     /// Track model.
     #[serde(default)]
     pub track_model: TrackModelKind,
-    /// How the flexible rails end vertically: `elastic` (on the continuing
-    /// track's static stiffness, the wheels beyond the section on it; the
-    /// default in vertical mode, which alone supports it) or `pinned` (the
-    /// seed's section 5; the full mode's).
+    /// How the flexible rails end: `elastic` (on the continuing track,
+    /// vertically and in the full mode also laterally and in roll, the
+    /// wheels beyond the section on it; the default in both modes) or
+    /// `pinned` (the seed's section 5).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rail_ends: Option<RailEnds>,
     /// Vertical rail irregularity CSV.

@@ -56,8 +56,9 @@ pub struct SimulateArgs {
     /// Track model: the flexible track or the seed's moving track.
     #[arg(long, value_enum)]
     pub track_model: Option<TrackModelKind>,
-    /// How the flexible rails end vertically: elastic (on the continuing
-    /// track's static stiffness; default) or pinned (the seed's).
+    /// How the flexible rails end: elastic (on the continuing track,
+    /// vertically and in full mode laterally and in roll; default) or
+    /// pinned (the seed's).
     #[arg(long, value_enum)]
     pub rail_ends: Option<voidtrack::track::RailEnds>,
     /// Vertical rail irregularity CSV (position_m, vertical_mm).

@@ -50,7 +50,7 @@ impl Channel {
             compliance: ep.compliance,
             ..Default::default()
         };
-        for k in 0..2 {
+        for k in 0..4 {
             if let Some(d) = ep.dofs[k] {
                 c.dofs[c.len] = d;
                 c.coef[c.len] = ep.coef[k];

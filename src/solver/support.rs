@@ -35,6 +35,12 @@
 //! u* = g [M (a0 u + a2 u̇ + a3 ü) + C (a1 u + a4 u̇ + a5 ü)]
 //! ```
 //!
+//! In the full model the lateral and roll continuations carry an
+//! oscillator each under every wheel beyond an end, in the same way
+//! ([`MovingSupport::lateral`], [`MovingSupport::roll`]); the share of a
+//! wheel's lateral displacement that the other wheel of its wheelset
+//! causes (through the sleepers) is quasi-static.
+//!
 //! The scaling `φ` of the mass towards the end is an assumption (the part
 //! of the continuation's mass that the end's motion carries is not
 //! modelled: the end's stiffness is static); it is chosen so that the
@@ -43,6 +49,7 @@
 
 use super::scheme::Coefficients;
 use crate::track::continuation::Winkler;
+use crate::track::lateral_ends::{LateralPair, Torsion};
 
 /// The far-field oscillator of the continuation: its mass, damping and
 /// static compliance.
@@ -80,6 +87,32 @@ impl MovingSupport {
             mass,
             damping,
             g0: w.influence(0.0),
+        }
+    }
+
+    /// The lateral oscillator under a wheel beyond the section's end on the
+    /// rails' lateral continuation: the wheel's own compliance is the
+    /// mean of the two modes' (`½ (c_s + c_a)`), and so, as an assumption,
+    /// are its mass and damping (each mode's Rayleigh mass and damping,
+    /// averaged). The other wheel's share (`½ (c_s − c_a)` of its force) is
+    /// quasi-static.
+    pub(crate) fn lateral(p: &LateralPair) -> MovingSupport {
+        let [s, a] = p.modes().map(|w| w.moving_mass());
+        MovingSupport {
+            mass: 0.5 * (s.0 + a.0),
+            damping: 0.5 * (s.1 + a.1),
+            g0: p.far_compliances()[0],
+        }
+    }
+
+    /// The roll oscillator: the rail's roll inertia and the pads' roll
+    /// damping over the infinite bar's mode `e^{−λ|x|}` (`∫ φ² dx = 1/λ`).
+    pub(crate) fn roll(t: &Torsion) -> MovingSupport {
+        let l = t.lambda();
+        MovingSupport {
+            mass: t.inertia / l,
+            damping: t.damping / l,
+            g0: t.far_compliance(),
         }
     }
 
@@ -171,6 +204,47 @@ mod tests {
         let order = (errors[2] / errors[1]).log2();
         assert!((order - 2.0).abs() < 0.2, "order {order}: {errors:?}");
         assert!(errors[3] < 0.015 && errors[4] < 0.04, "{errors:?}");
+    }
+
+    /// The roll oscillator against the exact point receptance of the
+    /// infinite torsion bar on its pads, `1/α = 2 (GJ (k_φ + iωc − ω²I))^½`:
+    /// static value exact, error second order in the frequency. And the
+    /// lateral one has the two modes' mean compliance far out.
+    #[test]
+    fn roll_oscillator_has_the_infinite_bars_receptance_at_low_frequency() {
+        let t = Torsion {
+            gj: 81e9 * 175e-8,
+            modulus: 800e3 / 0.65,
+            inertia: 0.67,
+            damping: 392.0 / 0.65,
+        };
+        let ms = MovingSupport::roll(&t);
+        let mut errors = Vec::new();
+        for f in [0.0, 20.0, 40.0] {
+            let om = 2.0 * std::f64::consts::PI * f;
+            let z = (t.modulus - om * om * t.inertia, om * t.damping);
+            let (r, th) = ((z.0 * z.0 + z.1 * z.1).sqrt(), z.1.atan2(z.0));
+            let sq = (r.sqrt() * (0.5 * th).cos(), r.sqrt() * (0.5 * th).sin());
+            let exact = (2.0 * t.gj.sqrt() * sq.0, 2.0 * t.gj.sqrt() * sq.1);
+            let osc = (1.0 / ms.g0 - om * om * ms.mass, om * ms.damping);
+            let d = (exact.0 - osc.0, exact.1 - osc.1);
+            errors.push((d.0 * d.0 + d.1 * d.1).sqrt() / exact.0.hypot(exact.1));
+        }
+        assert!(errors[0] < 1e-12, "{errors:?}");
+        let order = (errors[2] / errors[1]).log2();
+        assert!((order - 2.0).abs() < 0.2, "order {order}: {errors:?}");
+        let pair = LateralPair {
+            symmetric: winkler(),
+            antisymmetric: Winkler {
+                modulus: 7.0 * winkler().modulus,
+                ..winkler()
+            },
+        };
+        let lat = MovingSupport::lateral(&pair);
+        let g = 0.5 * (pair.symmetric.influence(0.0) + pair.antisymmetric.influence(0.0));
+        assert!((lat.g0 - g).abs() < 1e-12 * g);
+        let m = 0.5 * (pair.symmetric.moving_mass().0 + pair.antisymmetric.moving_mass().0);
+        assert!((lat.mass - m).abs() < 1e-9 * m);
     }
 
     /// Condensed and advanced, the oscillator is Newmark's: under a step

@@ -77,36 +77,87 @@
 //!   on the continuation's moving mass (`solver::support`), so that a wheel leaving the section's dynamic
 //!   track does not ring on a massless, undamped spring.
 //!
-//! The continuation is in the vertical plane only: the rails stay pinned
-//! laterally and in roll at the section's ends, and beyond them the full
-//! method's wheels run on rails that are rigid laterally and in roll (a
-//! wheel's lateral force there is taken by the rigid rail, as with pinned
-//! ends). The full method uses the vertical continuation as the vertical
-//! method does, with the vehicle's vertical datum at the far track's static depth under
+//! **Laterally and in roll** (the full model) the rails continue in the
+//! same way, with the end's mass and damping and, under a wheel beyond
+//! the end, the continuation's moving mass (`solver::support`):
+//!
+//! - laterally the sleepers couple the two rails (they slide on the
+//!   ballast but do not yaw), so the continuation is a pair of Winkler
+//!   beams ([`LateralPair`]): the rails moving the same way rest on their
+//!   pads in series with the lateral ballast, moving opposite ways on
+//!   their pads alone, a modulus about seven times higher; each calibrated
+//!   to the section's mean compliance under such a pair of forces. A
+//!   rail's end carries `½ (K_s + K_a)`, the two rails' ends are coupled
+//!   by `½ (K_s − K_a)`; a wheel beyond an end sees its rail at
+//!   `½ (n_s + n_a) · [v ψ_v]_this + ½ (n_s − n_a) · [v ψ_v]_other +
+//!   ½ (c_s + c_a) Y + ½ (c_s − c_a) Y_other`, `Y_other` the lateral force
+//!   of the other wheel of its wheelset (the wheelsets' mutual influence
+//!   beyond the ends is left out: `e^{−βx}(cos βx + sin βx)` is below 1 %
+//!   at a bogie's wheelbase); beyond the reach the rails are at their
+//!   undeflected line with the infinite pair's compliances;
+//! - in roll each rail is a torsion bar on the pads' roll stiffness
+//!   ([`Torsion`], calibrated likewise; the sleeper's roll on the ballast
+//!   is two orders stiffer and left out): end stiffness `(GJ k_φ)^½`, the
+//!   roll beyond the end `e^{−λa} φ_end + (1 − e^{−2λa}) M / (2 (GJ
+//!   k_φ)^½)`.
+//!
+//! Without them (the rails pinned laterally and in roll at the ends and
+//! rigid beyond, the previous state) the rail head stepped by about half a
+//! millimetre laterally where a curving wheel left the section: the
+//! lateral force at the exit was 40.1 kN against the zone's 34.4 kN. Static
+//! beyond the end (a massless compliance), the rail's lateral rate under
+//! a wheel follows the creep forces within a step (its loop gain through
+//! the creepage is tens), which stalls the contact iteration in flange
+//! contact over irregularities: the moving mass is what makes it a
+//! track. The
+//! full method uses the vertical continuation as the vertical method does,
+//! with the vehicle's vertical datum at the far track's static depth under
 //! it (`q = 0` is the vehicle at rest on the track it starts on).
 //!
 //! Measured (`tests/it/transitions.rs`), class 91 at 201 km/h on sound
 //! 100 kN/mm track, the largest wheel force anywhere in the run against
 //! the monitored zone's largest:
 //!
-//! | | pinned | smeared, massless | now |
-//! |---|---|---|---|
-//! | vertical, tangent | 2.4 | 1.087 (just beyond the exit) | 1.029 (entry, over the first sleeper) |
-//! | full, 1200 m curve, 150 mm cant | 3.0 | 1.10 | 1.019 |
-//! | full, lateral wheel force | 3.0 | 1.25 | 1.16 |
+//! | | pinned | smeared, massless | vertical continuation | now |
+//! |---|---|---|---|---|
+//! | vertical, tangent | 2.4 | 1.087 (just beyond the exit) | 1.029 (entry, over the first sleeper) | 1.029 |
+//! | full, 1200 m curve, 150 mm cant | 3.0 | 1.10 | 1.019 | 1.035 (entry, over the first sleeper) |
+//! | full, lateral wheel force | 3.0 | 1.25 | 1.166 (exit) | 1.000 (in the zone) |
 //!
 //! The zone's largest wheel force is itself 5–6 % over the static load
-//! (the sleeper-passing ripple). The peak pad and ballast forces change by
-//! at most 1.0 % from one sleeper to the next in the zone (4.3 % pinned);
-//! a load over the first sleeper deflects the rail 0.3 % less than one
-//! mid-section (15 % less pinned); a slow load far out on the continuation
-//! is at the section's mean level within 0.01 %.
+//! (the sleeper-passing ripple; 5.2 % vertically and 8.3 % laterally in
+//! the curve, over the mean along the zone). The peak pad and ballast forces change by at most 1.0 %
+//! from one sleeper to the next in the zone (4.3 % pinned); a load over
+//! the first sleeper deflects the rail 0.3 % less than one mid-section
+//! (15 % less pinned); a slow load far out on the continuation is at the
+//! section's mean level within 0.01 %.
 
 use super::beam::PlanarBeam;
-use super::model::{RailDof, TrackError, TrackModel, TrackOptions, element_w_dofs};
+use super::lateral_ends::{LateralPair, Torsion};
+use super::model::{RailDof, RailPoint, TrackError, TrackModel, TrackOptions, element_dofs};
 use super::params::TrackParams;
 use crate::frame::{GRAVITY, Rail};
 use crate::sparse::{SpdFactor, Triplets};
+
+/// The rail's bending plane a continuation is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Plane {
+    /// `w`, `ψ_w`: the rail's vertical bending on the pads and ballast.
+    Vertical,
+    /// `v`, `ψ_v`: the rail's lateral bending on the lateral pads and the
+    /// sleepers' lateral ballast resistance.
+    Lateral,
+}
+
+impl Plane {
+    /// The displacement and slope DOFs of the plane.
+    pub fn dofs(self) -> [RailDof; 2] {
+        match self {
+            Plane::Vertical => [RailDof::W, RailDof::PsiW],
+            Plane::Lateral => [RailDof::V, RailDof::PsiV],
+        }
+    }
+}
 
 /// The static Winkler continuation of one rail in its vertical plane.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -228,18 +279,19 @@ impl Winkler {
     }
 }
 
-/// How the rails end vertically at the two ends of the flexible section.
+/// How the rails end at the two ends of the flexible section.
 #[derive(
     Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize, clap::ValueEnum,
 )]
 #[serde(rename_all = "lowercase")]
 pub enum RailEnds {
-    /// On the static stiffness of the continuing track (a semi-infinite rail
-    /// on the supports' foundation modulus, [the module docs](self)), so
-    /// that a wheel crosses the section's end without a step (the default
-    /// of a case, in both modes).
+    /// On the continuing track (a semi-infinite rail on the supports'
+    /// equivalent foundation, vertically and, in the full model, laterally
+    /// and in roll, [the module docs](self)), so that a wheel crosses the
+    /// section's end without a step (the default of a case, in both
+    /// modes).
     Elastic,
-    /// Pinned (`w = 0`; the seed's section 5).
+    /// Pinned (`v = w = φ = 0`; the seed's section 5).
     Pinned,
 }
 
@@ -252,14 +304,20 @@ pub struct EndPoint {
     pub a: f64,
     /// Beyond the start (`x < 0`) rather than the end?
     pub at_start: bool,
-    /// The end node's `w` and `ψ_w` DOFs.
-    pub dofs: [Option<usize>; 2],
-    /// The rail's deflection per unit end `w` and `ψ_w`.
-    pub coef: [f64; 2],
+    /// The end node's `w` and `ψ_w` DOFs (vertically; laterally `v` and
+    /// `ψ_v` of this rail's and then the other rail's end node; in roll
+    /// `φ` alone). Unused slots are `None`.
+    pub dofs: [Option<usize>; 4],
+    /// The rail's deflection per unit of each of `dofs`.
+    pub coef: [f64; 4],
     /// `∂coef/∂x`.
-    pub slope: [f64; 2],
+    pub slope: [f64; 4],
     /// The clamped continuation's compliance under the wheel, m/N.
     pub compliance: f64,
+    /// Laterally, the clamped continuation's compliance under the other
+    /// wheel of the wheelset (on the other rail at the same `a`), m/N;
+    /// zero vertically and in roll.
+    pub cross_compliance: f64,
     /// `∂compliance/∂x`, m/N per m.
     pub compliance_slope: f64,
     /// The clamped continuation's deflection under its own weight, m.
@@ -305,31 +363,42 @@ impl TrackModel {
     /// reach ([`super::continuation`]): `None` inside the section, beyond
     /// the reach, or when the rails are pinned.
     pub fn end_point(&self, rail: Rail, x: f64) -> Option<EndPoint> {
-        let w = self.continuation()?;
+        self.point_beyond(&self.continuation()?, Plane::Vertical, rail, x)
+    }
+
+    /// The end node beyond which `x` lies, its distance `a` beyond it and
+    /// the outward direction (−1 at the start); `None` on the section.
+    pub(super) fn beyond(&self, x: f64) -> Option<(usize, f64, f64)> {
         let (x0, x1) = self.rail_range();
-        let (node, a, outward) = if x <= x0 {
-            (0, x0 - x, -1.0)
+        if x <= x0 {
+            Some((0, x0 - x, -1.0))
         } else if x >= x1 {
-            (self.node_x.len() - 1, x - x1, 1.0)
+            Some((self.node_x.len() - 1, x - x1, 1.0))
         } else {
-            return None;
-        };
+            None
+        }
+    }
+
+    fn point_beyond(&self, w: &Winkler, plane: Plane, rail: Rail, x: f64) -> Option<EndPoint> {
+        let (node, a, outward) = self.beyond(x)?;
         if a > w.reach() {
             return None;
         }
         let d = &self.rail_dofs[node][rail.index()];
         let (n, dn) = (w.shape(a), w.shape_slope(a));
         let (c, dc) = w.clamped_compliance(a);
+        let [u, psi] = plane.dofs();
         // θ is the outward slope: −ψ at the start, ψ at the end; and
         // d/dx = outward · d/da.
         Some(EndPoint {
             a,
             at_start: node == 0,
-            dofs: [d[RailDof::W as usize], d[RailDof::PsiW as usize]],
-            coef: [n[0], outward * n[1]],
-            slope: [outward * dn[0], dn[1]],
+            dofs: [d[u as usize], d[psi as usize], None, None],
+            coef: [n[0], outward * n[1], 0.0, 0.0],
+            slope: [outward * dn[0], dn[1], 0.0, 0.0],
             compliance: c,
             compliance_slope: outward * dc,
+            cross_compliance: 0.0,
             self_weight: w.clamped_self_weight(a),
         })
     }
@@ -380,24 +449,64 @@ pub(super) fn continuation(
     params: &TrackParams,
     options: &TrackOptions,
     cb: f64,
-    ei: f64,
-) -> Result<Winkler, TrackError> {
+    [ei, ei_lateral, gj]: [f64; 3],
+    [lateral, roll]: [bool; 2],
+) -> Result<(Winkler, Option<LateralPair>, Option<Torsion>), TrackError> {
     let kb = options.ballast_stiffness;
     let kp = params.pad.vertical.stiffness.0;
     let cp = params.pad.vertical.damping.0;
     let s = params.sleeper.spacing.0;
     let rail_weight = params.rail.mass_per_length.0 * GRAVITY * s;
     let sleeper_weight = 0.5 * params.sleeper.mass.0 * GRAVITY;
-    let r = kp / (kp + kb);
-    let g = section_compliance(params, options)?;
-    Ok(Winkler {
+    let kinds = [true, lateral, lateral, roll];
+    let [g, g_sym, g_anti, g_roll] = section_compliance(params, options, kinds)?;
+    let g_lateral = [g_sym, g_anti];
+    let moving = |kp: f64, kb: f64, cp: f64, cb: f64| {
+        let r = kp / (kp + kb);
+        (
+            params.rail.mass_per_length.0 + r * r * 0.5 * params.sleeper.mass.0 / s,
+            ((1.0 - r).powi(2) * cp + r * r * cb) / s,
+        )
+    };
+    let equivalent = |ei: f64, g: f64| ((4.0 * ei).powf(-0.25) / (2.0 * g)).powf(4.0 / 3.0);
+    let (mass, damping) = moving(kp, kb, cp, cb);
+    let vertical = Winkler {
         ei,
-        modulus: ((4.0 * ei).powf(-0.25) / (2.0 * g)).powf(4.0 / 3.0),
+        modulus: equivalent(ei, g),
         spacing: s,
         self_weight_deflection: rail_weight / kp + (rail_weight + sleeper_weight) / kb,
-        mass: params.rail.mass_per_length.0 + r * r * 0.5 * params.sleeper.mass.0 / s,
-        damping: ((1.0 - r).powi(2) * cp + r * r * cb) / s,
-    })
+        mass,
+        damping,
+    };
+    let lateral = lateral.then(|| {
+        let (pad, ballast) = (&params.pad.lateral, &params.ballast.lateral);
+        let mode = |g: f64, (mass, damping): (f64, f64)| Winkler {
+            ei: ei_lateral,
+            modulus: equivalent(ei_lateral, g),
+            spacing: s,
+            self_weight_deflection: 0.0,
+            mass,
+            damping,
+        };
+        let (kp, cp) = (pad.stiffness.0, pad.damping.0);
+        LateralPair {
+            symmetric: mode(
+                g_lateral[0],
+                moving(kp, ballast.stiffness.0, cp, ballast.damping.0),
+            ),
+            // The sleepers stay: the rail alone on its pads.
+            antisymmetric: mode(g_lateral[1], (params.rail.mass_per_length.0, cp / s)),
+        }
+    });
+    // `1/(2 (GJ k_φ)^½) = ḡ_φ`; the sleeper's roll on the ballast is two
+    // orders stiffer than the pad's, so only the rail moves.
+    let roll = roll.then(|| Torsion {
+        gj,
+        modulus: 1.0 / (4.0 * gj * g_roll * g_roll),
+        inertia: params.rail.roll_inertia_per_length(),
+        damping: params.pad.roll.damping.0 / s,
+    });
+    Ok((vertical, lateral, roll))
 }
 
 /// Sleepers of the sound section on which [`section_compliance`] is taken.
@@ -406,12 +515,20 @@ const CALIBRATION_SLEEPERS: usize = 24;
 /// Positions per bay over which [`section_compliance`] is averaged.
 const CALIBRATION_POSITIONS: usize = 16;
 
-/// The section's mean static compliance under a wheel, m/N: the deflection
-/// of the rail under a unit force on each rail (a wheelset), with the
-/// rail's local compliance inside its element, averaged over 16 positions
-/// evenly spread over the middle bay of a sound, pinned section of 24
-/// sleepers with the section's rail elements and (mean) ballast stiffness.
-pub fn section_compliance(params: &TrackParams, options: &TrackOptions) -> Result<f64, TrackError> {
+/// The section's mean static compliance under a wheelset, vertical,
+/// lateral symmetric and antisymmetric (m/N, [`LateralPair`]) and in roll
+/// (rad/(N·m)): the displacement of the left rail under a unit force
+/// (moment) on each rail (laterally both the same way, then opposite
+/// ways), with the rail's
+/// local compliance inside its element, averaged over 16 positions evenly
+/// spread over the middle bay of a sound, pinned section of 24 sleepers
+/// with the section's rail elements and (mean) ballast stiffness. Those
+/// not asked for in `kinds` are zero.
+pub fn section_compliance(
+    params: &TrackParams,
+    options: &TrackOptions,
+    kinds: [bool; 4],
+) -> Result<[f64; 4], TrackError> {
     let sound = TrackOptions {
         sleepers: CALIBRATION_SLEEPERS,
         gaps: Vec::new(),
@@ -422,26 +539,51 @@ pub fn section_compliance(params: &TrackParams, options: &TrackOptions) -> Resul
     let m = TrackModel::new(params, &sound)?;
     let mut factor = SpdFactor::new(&m.stiffness, "track stiffness")?;
     let (s, mid) = (m.spacing, m.sleeper_x(CALIBRATION_SLEEPERS / 2));
-    let mut sum = 0.0;
+    let mut sum = [0.0; 4];
     for j in 0..CALIBRATION_POSITIONS {
         let x = mid + (j as f64 + 0.5) / CALIBRATION_POSITIONS as f64 * s;
-        let mut u = vec![0.0; m.n_dof];
-        for rail in [Rail::Left, Rail::Right] {
-            m.add_vertical_load(&mut u, rail, x, 1.0)?;
+        let pts = [Rail::Left, Rail::Right].map(|r| m.rail_point(r, x).expect("mid-section"));
+        for (k, total) in sum.iter_mut().enumerate().filter(|(k, _)| kinds[*k]) {
+            // The displacement (vertical, lateral, roll) of a rail point.
+            let pick = |pt: &RailPoint| -> (Vec<(Option<usize>, f64)>, f64) {
+                match k {
+                    0 => (
+                        pt.w_dofs.into_iter().zip(pt.w_shape).collect(),
+                        pt.w_local_compliance,
+                    ),
+                    1 | 2 => (
+                        pt.v_dofs.into_iter().zip(pt.v_shape).collect(),
+                        pt.v_local_compliance,
+                    ),
+                    _ => (pt.roll_dofs.into_iter().zip(pt.roll_shape).collect(), 0.0),
+                }
+            };
+            let mut u = vec![0.0; m.n_dof];
+            // Kind 2: the right rail's lateral force opposes the left's.
+            for (pt, sign) in pts.iter().zip([1.0, if k == 2 { -1.0 } else { 1.0 }]) {
+                for (d, n) in pick(pt).0 {
+                    if let Some(d) = d {
+                        u[d] += sign * n;
+                    }
+                }
+            }
+            factor.solve_in_place(&mut u);
+            let (shape, local) = pick(&pts[0]);
+            let w: f64 = shape.iter().filter_map(|(d, n)| d.map(|d| n * u[d])).sum();
+            *total += w + local;
         }
-        factor.solve_in_place(&mut u);
-        let pt = m.rail_point(Rail::Left, x).expect("mid-section");
-        let w: f64 = (pt.w_dofs.iter().zip(pt.w_shape))
-            .filter_map(|(d, n)| d.map(|d| n * u[d]))
-            .sum();
-        sum += w + pt.w_local_compliance;
     }
-    Ok(sum / CALIBRATION_POSITIONS as f64)
+    Ok(sum.map(|v| v / CALIBRATION_POSITIONS as f64))
 }
 
 /// Adds the continuing track's stiffness, mass and damping and the load of
-/// its weight at the first and last rail node of both rails (vertical
-/// plane). The mass and damping are the continuation's own, condensed on
+/// its weight at the first and last rail node of both rails, in `plane`
+/// (the lateral continuation has no weight to carry). `modes` are the
+/// continuations of the rails' symmetric and antisymmetric motion (the
+/// same one vertically, where the rails are not coupled; laterally the
+/// sleepers couple them, [`LateralPair`]): rail `L` and `R` carry
+/// `½ (K_s + K_a)` each and `½ (K_s − K_a)` between them. The mass and
+/// damping are the continuation's own, condensed on
 /// the end's static modes (Rayleigh–Ritz with `n(a)` as the shapes):
 /// `M = m' ∫₀^∞ n nᵀ da`, `C = c' ∫₀^∞ n nᵀ da`, with
 ///
@@ -459,51 +601,80 @@ pub(super) fn add_elastic_ends(
     [km, cm, mm]: [&mut Triplets; 3],
     gravity: &mut [f64],
     rail_dofs: &[[[Option<usize>; 5]; 2]],
-    winkler: &Winkler,
-    beam: &PlanarBeam,
+    (plane, modes, beam): (Plane, [&Winkler; 2], &PlanarBeam),
     rail_mass: f64,
 ) {
-    let k = winkler.end_stiffness();
-    let modes = winkler.mode_integrals();
-    let w_inf = winkler.self_weight_deflection;
+    let [u, psi] = plane.dofs();
+    let w_inf = modes[0].self_weight_deflection;
     let last = rail_dofs.len() - 1;
     // ξ runs outward: against x at the first node, along x at the last.
     for (node, outward) in [(0, -1.0), (last, 1.0)] {
-        for r in 0..2 {
-            let d = &rail_dofs[node][r];
-            let dofs = [d[RailDof::W as usize], d[RailDof::PsiW as usize]];
-            let block = |m: &[[f64; 2]; 2], scale: f64| {
-                [
-                    [scale * m[0][0], outward * scale * m[0][1]],
-                    [outward * scale * m[1][0], scale * m[1][1]],
-                ]
-            };
-            let stiff = block(&k, 1.0);
-            km.add_block(&dofs, &stiff);
-            mm.add_block(&dofs, &block(&modes, winkler.mass));
-            cm.add_block(&dofs, &block(&modes, winkler.damping));
-            for (dof, row) in dofs.iter().zip(stiff) {
-                if let Some(dof) = dof {
-                    gravity[*dof] += row[0] * w_inf;
-                }
+        let d = &rail_dofs[node];
+        let dofs = [
+            d[0][u as usize],
+            d[0][psi as usize],
+            d[1][u as usize],
+            d[1][psi as usize],
+        ];
+        let block = |f: &dyn Fn(&Winkler) -> [[f64; 2]; 2]| {
+            let [s, a] = modes.map(|w| {
+                let m = f(w);
+                [[m[0][0], outward * m[0][1]], [outward * m[1][0], m[1][1]]]
+            });
+            pair::<2, 4>(&s, &a)
+        };
+        let stiff = block(&|w| w.end_stiffness());
+        km.add_block(&dofs, &stiff);
+        mm.add_block(&dofs, &block(&|w| scaled(&w.mode_integrals(), w.mass)));
+        cm.add_block(&dofs, &block(&|w| scaled(&w.mode_integrals(), w.damping)));
+        for (dof, row) in dofs.iter().zip(stiff) {
+            if let Some(dof) = dof {
+                gravity[*dof] += (row[0] + row[2]) * w_inf;
             }
         }
     }
-    half_bays([km, cm, mm], gravity, rail_dofs, winkler, beam, rail_mass);
+    let shared = (plane, modes, beam);
+    half_bays([km, cm, mm], gravity, rail_dofs, shared, rail_mass);
+}
+
+/// `q · m`.
+fn scaled<const N: usize>(m: &[[f64; N]; N], q: f64) -> [[f64; N]; N] {
+    m.map(|row| row.map(|v| q * v))
+}
+
+/// The block of two rails `[L, R]` coupled through their symmetric (`s`)
+/// and antisymmetric (`a`) modes: `½ (s + a)` on each rail, `½ (s − a)`
+/// between them. `M = 2N`.
+pub(super) fn pair<const N: usize, const M: usize>(
+    s: &[[f64; N]; N],
+    a: &[[f64; N]; N],
+) -> [[f64; M]; M] {
+    debug_assert_eq!(M, 2 * N);
+    let mut out = [[0.0; M]; M];
+    for i in 0..N {
+        for j in 0..N {
+            let (own, cross) = (0.5 * (s[i][j] + a[i][j]), 0.5 * (s[i][j] - a[i][j]));
+            out[i][j] = own;
+            out[N + i][N + j] = own;
+            out[i][N + j] = cross;
+            out[N + i][j] = cross;
+        }
+    }
+    out
 }
 
 /// The continuation's foundation starts at the end node, one bay beyond
 /// the last sleeper, whose support reaches only half a bay out: the half
 /// bay between carries the continuation's foundation (stiffness `k`, the
-/// support's mass `m' − m_r` and damping `c'` per length) on the section's
-/// own rail elements (consistent matrices `∫ N Nᵀ dx` by Gauss–Legendre,
-/// exact for the cubic shapes), with its weight's load.
+/// support's mass `m' − m_r` and damping `c'` per length, per mode as in
+/// [`add_elastic_ends`]) on the section's own rail elements (consistent
+/// matrices `∫ N Nᵀ dx` by Gauss–Legendre, exact for the cubic shapes),
+/// with its weight's load.
 fn half_bays(
     [km, cm, mm]: [&mut Triplets; 3],
     gravity: &mut [f64],
     rail_dofs: &[[[Option<usize>; 5]; 2]],
-    winkler: &Winkler,
-    beam: &PlanarBeam,
+    (plane, modes, beam): (Plane, [&Winkler; 2], &PlanarBeam),
     rail_mass: f64,
 ) {
     // 4-point Gauss–Legendre on [0, 1].
@@ -514,10 +685,9 @@ fn half_bays(
         (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
     ];
     let le = beam.length;
-    let half = 0.5 * winkler.spacing;
+    let half = 0.5 * modes[0].spacing;
     let n_el = rail_dofs.len() - 1;
-    let support_mass = winkler.mass - rail_mass;
-    let preload = winkler.modulus * winkler.self_weight_deflection;
+    let preload = modes[0].modulus * modes[0].self_weight_deflection;
     let mut e = 0;
     while (e as f64) * le < half - 1e-9 * le && e < n_el {
         // The covered part of the e-th element from the end: outward
@@ -542,18 +712,20 @@ fn half_bays(
                     }
                 }
             }
-            for r in 0..2 {
-                let dofs = element_w_dofs(rail_dofs, el, r);
-                for (dof, n) in dofs.iter().zip(n1) {
-                    if let Some(dof) = dof {
-                        gravity[*dof] += preload * n;
-                    }
+            let [l, r] = [0, 1].map(|r| element_dofs(rail_dofs, el, r, plane));
+            let dofs = [l[0], l[1], l[2], l[3], r[0], r[1], r[2], r[3]];
+            for (dof, n) in dofs.iter().zip(n1.iter().chain(&n1)) {
+                if let Some(dof) = dof {
+                    gravity[*dof] += preload * n;
                 }
-                let scaled = |q: f64| nn.map(|row| row.map(|v| q * v));
-                km.add_block(&dofs, &scaled(winkler.modulus));
-                cm.add_block(&dofs, &scaled(winkler.damping));
-                mm.add_block(&dofs, &scaled(support_mass));
             }
+            let block = |f: &dyn Fn(&Winkler) -> f64| {
+                let [s, a] = modes.map(|w| scaled(&nn, f(w)));
+                pair::<4, 8>(&s, &a)
+            };
+            km.add_block(&dofs, &block(&|w| w.modulus));
+            cm.add_block(&dofs, &block(&|w| w.damping));
+            mm.add_block(&dofs, &block(&|w| w.mass - rail_mass));
         }
         e += 1;
     }

@@ -4,6 +4,7 @@
 //! - [`params`]: the track file (seed Table 3) and its validation;
 //! - [`beam`]: the Timoshenko and torsion rail elements and their shape functions;
 //! - [`continuation`]: the static track beyond the section's ends;
+//! - [`lateral_ends`]: its lateral and roll continuations (full model);
 //! - [`model`]: assembly of mass, damping and stiffness (faer sparse), the
 //!   DOF layout, voids as gap elements, loads between nodes;
 //! - [`statics`]: the static solution with the gap law;
@@ -29,6 +30,7 @@
 
 pub mod beam;
 pub mod continuation;
+pub mod lateral_ends;
 pub mod model;
 pub mod params;
 pub mod receptance;

@@ -4,11 +4,12 @@
 //!
 //! Sleeper `i` (0-based) stands at `x = i·s` (`s` the spacing). The rails run
 //! one bay beyond the first and last sleepers, from `x = −s` to `x = N·s`,
-//! and end there: pinned laterally and in roll (rotations free; seed
-//! section 5), and vertically either resting on the static stiffness of the
+//! and end there: pinned in roll (rotations free; seed section 5), and
+//! vertically and laterally either resting on the stiffness of the
 //! continuing track ([`RailEnds::Elastic`], the default, see
 //! [`super::continuation`]) or pinned as in the seed
-//! ([`RailEnds::Pinned`]), so every sleeper is under a free rail node. Each bay holds `elements_per_bay` rail elements; node `j` is at
+//! ([`RailEnds::Pinned`]), so every sleeper is under a free rail node.
+//! Each bay holds `elements_per_bay` rail elements; node `j` is at
 //! `x = −s + j·s/epb`, and sleeper `i` is under node `(i+1)·epb`.
 //!
 //! # Degrees of freedom (signs as [`crate::frame`]: y right, z down)
@@ -51,7 +52,8 @@
 
 use super::beam::{PlanarBeam, TorsionBeam};
 pub use super::continuation::RailEnds;
-use super::continuation::{Winkler, add_elastic_ends, continuation};
+use super::continuation::{Plane, Winkler, add_elastic_ends, continuation};
+use super::lateral_ends::{LateralPair, Torsion, add_roll_ends};
 use super::params::{ELEMENTS_PER_BAY, SLEEPERS, TrackParams};
 use super::supports::Supports;
 use crate::frame::{GRAVITY, Rail};
@@ -360,6 +362,11 @@ pub struct TrackModel {
     /// The static continuation beyond the section's ends, `None` when the
     /// rails are pinned there ([`super::continuation`]).
     pub continuation: Option<Winkler>,
+    /// Its lateral counterpart, `None` also when the model has no lateral
+    /// plane (the vertical subsystem).
+    pub lateral_continuation: Option<LateralPair>,
+    /// The continuation in roll, with the lateral one (the full model).
+    pub roll_continuation: Option<Torsion>,
 }
 
 impl TrackModel {
@@ -393,19 +400,39 @@ impl TrackModel {
             ballast_damping: cb,
         };
         let gaps = supports.add(params, options, [&mut km, &mut cm, &mut mm], &mut gravity);
-        let winkler = match options.ends {
-            RailEnds::Elastic => Some(continuation(params, options, cb, vertical_beam.ei)?),
-            RailEnds::Pinned => None,
+        let (winkler, lateral_winkler, torsion) = match options.ends {
+            RailEnds::Elastic => {
+                let stiff = [vertical_beam.ei, lateral_beam.ei, torsion_beam.gj];
+                let (v, l, t) = continuation(params, options, cb, stiff, planes(options))?;
+                (Some(v), l, t)
+            }
+            RailEnds::Pinned => (None, None, None),
         };
-        if let Some(w) = &winkler {
-            add_elastic_ends(
-                [&mut km, &mut cm, &mut mm],
-                &mut gravity,
-                &rail_dofs,
-                w,
+        let bending = [
+            (
+                Plane::Vertical,
+                winkler.as_ref().map(|w| [w, w]),
                 &vertical_beam,
-                params.rail.mass_per_length.0,
-            );
+            ),
+            (
+                Plane::Lateral,
+                lateral_winkler.as_ref().map(|p| p.modes()),
+                &lateral_beam,
+            ),
+        ];
+        for (plane, modes, beam) in bending {
+            if let Some(modes) = modes {
+                add_elastic_ends(
+                    [&mut km, &mut cm, &mut mm],
+                    &mut gravity,
+                    &rail_dofs,
+                    (plane, modes, beam),
+                    params.rail.mass_per_length.0,
+                );
+            }
+        }
+        if let Some(t) = &torsion {
+            add_roll_ends([&mut km, &mut cm, &mut mm], &rail_dofs, t, le, s);
         }
 
         Ok(TrackModel {
@@ -429,6 +456,8 @@ impl TrackModel {
             elements,
             ballast_damping: cb,
             continuation: winkler,
+            lateral_continuation: lateral_winkler,
+            roll_continuation: torsion,
         })
     }
 
@@ -600,9 +629,19 @@ fn check_options(options: &TrackOptions) -> Result<(), TrackError> {
     Ok(())
 }
 
+/// Which continuations beyond the ends the subsystem has besides the
+/// vertical one: the lateral (with a lateral plane) and the roll (with
+/// the lateral plane and roll, the full model; the vertical model's roll
+/// carries no moment and stays pinned at the ends).
+fn planes(options: &TrackOptions) -> [bool; 2] {
+    let sub = options.subsystem;
+    let lateral = sub.has_rail(RailDof::V);
+    [lateral, lateral && sub.has_rail(RailDof::Roll)]
+}
+
 /// The rail and sleeper degrees of freedom, numbered station by station
-/// (the rails' ends pinned in v and roll, and in w when the ends are
-/// pinned), and their count.
+/// (the rails' ends pinned in v, w and roll when the ends are pinned, and
+/// in roll when there is no roll continuation), and their count.
 #[allow(clippy::type_complexity)]
 fn number_dofs(
     n: usize,
@@ -610,7 +649,7 @@ fn number_dofs(
     options: &TrackOptions,
 ) -> (Vec<[[Option<usize>; 5]; 2]>, Vec<[Option<usize>; 3]>, usize) {
     let sub = options.subsystem;
-    let w_pinned = options.ends == RailEnds::Pinned;
+    let pinned_ends = options.ends == RailEnds::Pinned;
     let n_nodes = (n + 1) * epb + 1;
     // Number the DOFs station by station.
     let mut next = 0usize;
@@ -637,7 +676,11 @@ fn number_dofs(
         for r in 0..2 {
             for k in kinds {
                 let pinned = end
-                    && (matches!(k, RailDof::V | RailDof::Roll) || (w_pinned && k == RailDof::W));
+                    && match k {
+                        RailDof::V | RailDof::W => pinned_ends,
+                        RailDof::Roll => pinned_ends || !planes(options)[1],
+                        RailDof::PsiW | RailDof::PsiV => false,
+                    };
                 rail_dofs[j][r][k as usize] = take(sub.has_rail(k) && !pinned);
             }
         }
@@ -724,7 +767,7 @@ fn add_rails(
     for e in 0..n_nodes - 1 {
         for r in 0..2 {
             let (d1, d2) = (&rail_dofs[e][r], &rail_dofs[e + 1][r]);
-            let wd = element_w_dofs(rail_dofs, e, r);
+            let wd = element_dofs(rail_dofs, e, r, Plane::Vertical);
             km.add_block(&wd, kv);
             mm.add_block(&wd, mv);
             for (d, f) in wd.iter().zip(grav_e) {
@@ -732,12 +775,7 @@ fn add_rails(
                     gravity[*d] += f;
                 }
             }
-            let vd = [
-                d1[RailDof::V as usize],
-                d1[RailDof::PsiV as usize],
-                d2[RailDof::V as usize],
-                d2[RailDof::PsiV as usize],
-            ];
+            let vd = element_dofs(rail_dofs, e, r, Plane::Lateral);
             km.add_block(&vd, kl);
             mm.add_block(&vd, ml);
             let td = [d1[RailDof::Roll as usize], d2[RailDof::Roll as usize]];
@@ -761,18 +799,21 @@ fn to_arr2(m: &nalgebra::Matrix2<f64>) -> [[f64; 2]; 2] {
     [[m[(0, 0)], m[(0, 1)]], [m[(1, 0)], m[(1, 1)]]]
 }
 
-/// The vertical DOFs `[w₁, ψ_w₁, w₂, ψ_w₂]` of rail element `e` of rail `r`.
-pub(super) fn element_w_dofs(
+/// The DOFs of rail element `e` of rail `r` in `plane`: `[w₁, ψ_w₁, w₂,
+/// ψ_w₂]` (vertical) or `[v₁, ψ_v₁, v₂, ψ_v₂]` (lateral).
+pub(super) fn element_dofs(
     rail_dofs: &[[[Option<usize>; 5]; 2]],
     e: usize,
     r: usize,
+    plane: Plane,
 ) -> [Option<usize>; 4] {
     let (d1, d2) = (&rail_dofs[e][r], &rail_dofs[e + 1][r]);
+    let [u, psi] = plane.dofs();
     [
-        d1[RailDof::W as usize],
-        d1[RailDof::PsiW as usize],
-        d2[RailDof::W as usize],
-        d2[RailDof::PsiW as usize],
+        d1[u as usize],
+        d1[psi as usize],
+        d2[u as usize],
+        d2[psi as usize],
     ]
 }
 

@@ -78,6 +78,75 @@ fn a_load_at_the_section_end_deflects_the_rail_as_in_the_middle() {
     assert!(pinned < 0.9 * mid, "{pinned} vs {mid}");
 }
 
+/// Laterally and in roll the continuation is the section's equivalent
+/// too: forces over the first sleeper, on both rails the same way (as a
+/// wheelset's guiding forces load the sleepers' lateral ballast) and
+/// opposite ways (the sleepers stay, the rails rest on their pads), and
+/// moments on both rails move (turn) the left rail under them within 4 %
+/// of the same loads over a middle sleeper (2.5 %, 3.2 % and 2.4 % less
+/// measured: the continuation has the section's mean compliance, bay
+/// positions averaged, and laterally the rail is stiffer over a sleeper
+/// than between more than vertically; from the second sleeper on the
+/// response is the middle's within 0.1 %). Statically the pinned end is
+/// no worse here (2.9 %, 3.5 % more; 3.6 % less): laterally the step of
+/// the pinned ends was beyond them, where the rails were rigid, which the
+/// run through the section's ends checks. The two modes' moduli differ by
+/// a factor of about seven: one continuation for both would be several
+/// times too soft for opposite forces.
+#[test]
+fn lateral_forces_and_moments_at_the_section_end_move_the_rail_as_in_the_middle() {
+    use voidtrack::track::model::RailDof;
+    // (same-way, opposite-way lateral, roll) response of the left rail.
+    let under = |ends, sleeper: usize| -> [f64; 3] {
+        let m = model(ends);
+        let mut factor = voidtrack::sparse::SpdFactor::new(&m.stiffness, "test").unwrap();
+        let x = m.sleeper_x(sleeper);
+        let node = sleeper_node(&m, sleeper);
+        [0, 1, 2].map(|k| {
+            let mut f = vec![0.0; m.n_dof];
+            for (rail, sign) in [
+                (Rail::Left, 1.0),
+                (Rail::Right, if k == 1 { -1.0 } else { 1.0 }),
+            ] {
+                if k < 2 {
+                    m.add_lateral_load(&mut f, rail, x, sign * 30e3).unwrap();
+                } else {
+                    let d = m.rail_dof(node, rail, RailDof::Roll).unwrap();
+                    f[d] += 3e3;
+                }
+            }
+            factor.solve_in_place(&mut f);
+            let kind = if k < 2 { RailDof::V } else { RailDof::Roll };
+            f[m.rail_dof(node, Rail::Left, kind).unwrap()]
+        })
+    };
+    let mid = under(RailEnds::Elastic, 15);
+    let end = under(RailEnds::Elastic, 0);
+    let pinned = under(RailEnds::Pinned, 0);
+    println!(
+        "same way, opposite ways (mm), roll (mrad): middle {mid:?}, first sleeper {end:?} elastic, {pinned:?} pinned"
+    );
+    for k in 0..3 {
+        assert!(
+            (end[k] / mid[k] - 1.0).abs() < 0.04,
+            "{k}: {end:?} vs {mid:?}"
+        );
+        assert!(
+            (pinned[k] / mid[k] - 1.0).abs() < 0.05,
+            "{k}: {pinned:?} vs {mid:?}"
+        );
+    }
+    let m = model(RailEnds::Elastic);
+    let pair = m.lateral_continuation().unwrap();
+    let [s, a] = pair.modes();
+    assert!(
+        a.modulus > 3.0 * s.modulus,
+        "{} vs {}",
+        a.modulus,
+        s.modulus
+    );
+}
+
 fn sleeper_node(m: &TrackModel, sleeper: usize) -> usize {
     let epb = m.options.elements_per_bay;
     (sleeper + 1) * epb
@@ -107,7 +176,9 @@ fn largest_jump(out: &voidtrack::case::CaseOutput, q: Quantity) -> f64 {
 /// The class 91 at 201 km/h on sound 100 kN/mm track (the seed-tangent
 /// case with the largest entry transient): along the monitored zone the
 /// peak pad and ballast forces change by at most 1.2 % from one sleeper to
-/// the next (1.0 % measured; 4.3 % with pinned ends), and no wheel force
+/// the next (0.67 % and 1.01 % measured, the ballast's from the zone's
+/// first sleeper to its second: the entry transient, which has decayed
+/// below 0.2 % by the sixth; 4.3 % with pinned ends), and no wheel force
 /// anywhere in the run, on the section or beyond it, exceeds the zone's
 /// largest by more than 4 %, within the sleeper-passing ripple (the zone's
 /// largest is 5.6 % over the static load): 2.9 % measured, at the entry
@@ -152,15 +223,21 @@ fn a_vehicle_crosses_the_section_ends_without_a_step() {
 }
 
 /// Full mode on the seed's 1200 m curve with 150 mm cant at 201 km/h on
-/// 100 kN/mm (the case whose exit transient was largest): with the
-/// vertical continuation no wheel force anywhere exceeds the zone's
-/// largest by more than 3 % (1.019 measured; 1.10 with the massless,
-/// smeared continuation) and the largest lateral wheel force anywhere is
-/// within 20 % of the zone's (1.164 measured; 1.25 before); the peak pad
-/// and ballast forces change by at
-/// most 1 % from one sleeper to the next (0.2 % measured). Pinned, the
-/// wheels climb the pinned end at the exit: 476 kN, 3.0 times the zone's,
-/// and 106 kN laterally.
+/// 100 kN/mm (the case whose exit transient was largest). The issue's
+/// criterion: nothing outside the monitored zone exceeds the zone's
+/// largest by more than the sleeper-passing ripple, the zone's largest
+/// over the mean along the zone of the wheel it is on (vertical 5.2 %,
+/// lateral 8.3 % measured). With the vertical, lateral and roll
+/// continuations the largest wheel force anywhere is 3.5 % over the
+/// zone's (at the entry, over the first sleeper) and the largest lateral
+/// force is the zone's own (−0.01 %); with the vertical continuation only,
+/// the rails rigid laterally and in roll beyond the ends, they were 1.9 %
+/// and 16.6 % (the lateral force at the exit 40.1 against the zone's
+/// 34.4 kN), and with the lateral and roll continuations static, without
+/// their moving mass, 4.1 % and 3.8 %. The peak pad and ballast forces
+/// change by at most 1 % from one sleeper to the next (0.2 % measured).
+/// Pinned, the wheels climb the pinned end at the exit: 476 kN, 3.0 times
+/// the zone's, and 106 kN laterally.
 #[test]
 fn the_full_vehicle_leaves_a_curved_section_without_a_step() {
     let run = |ends: &str| {
@@ -169,13 +246,29 @@ fn the_full_vehicle_leaves_a_curved_section_without_a_step() {
         );
         run_case(&CaseFile::from_yaml(&text, "test case").unwrap(), None).unwrap()
     };
+    // (anywhere / zone, the ripple) for Q and Y: the ripple is the zone's
+    // largest over the mean, along the zone, of the wheel it is on.
     let ratios = |out: &voidtrack::case::CaseOutput| {
         let r = &out.result;
+        let [z0, z1] = out.summary.monitored_zone_m;
         [Quantity::WheelRailForce, Quantity::LateralForce].map(|q| {
             let zone = r.maxima.get(q).unwrap().value;
-            let anywhere =
-                (r.history.wheel(q).iter().flatten()).fold(0.0f64, |a, v| a.max(v.abs()));
-            anywhere / zone
+            let h = r.history.wheel(q);
+            let anywhere = (h.iter().flatten()).fold(0.0f64, |a, v| a.max(v.abs()));
+            let in_zone = |c: usize| {
+                let x = out.wheels[c].0;
+                (r.history.position.iter().zip(&h[c]))
+                    .filter(move |(p, _)| (z0..=z1).contains(&(*p + x)))
+                    .map(|(_, v)| v.abs())
+            };
+            let top = (0..h.len())
+                .max_by(|&a, &b| {
+                    let m = |c| in_zone(c).fold(0.0f64, f64::max);
+                    m(a).total_cmp(&m(b))
+                })
+                .unwrap();
+            let (sum, n) = in_zone(top).fold((0.0, 0), |(s, n), v| (s + v, n + 1));
+            (anywhere / zone, zone / (sum / n as f64))
         })
     };
     let elastic = run("elastic");
@@ -183,10 +276,16 @@ fn the_full_vehicle_leaves_a_curved_section_without_a_step() {
     let (e, p) = (ratios(&elastic), ratios(&pinned));
     let jumps = [Quantity::PadForce, Quantity::BallastForce].map(|q| largest_jump(&elastic, q));
     println!(
-        "full mode, anywhere / zone (Q, Y): elastic {e:?}, pinned {p:?}; elastic jumps {jumps:?}"
+        "full mode, (anywhere / zone, ripple) for Q, Y: elastic {e:?}, pinned {p:?}; \
+         elastic jumps {jumps:?}"
     );
-    assert!(e[0] < 1.03 && e[1] < 1.2, "elastic: {e:?}");
-    assert!(p[0] > 2.0 && p[1] > 2.0, "pinned: {p:?}");
+    for (what, (outside, ripple)) in ["Q", "Y"].iter().zip(e) {
+        assert!(
+            outside < ripple && outside < 1.05,
+            "elastic, {what}: {outside} times the zone's largest outside it, ripple {ripple}"
+        );
+    }
+    assert!(p[0].0 > 2.0 && p[1].0 > 2.0, "pinned: {p:?}");
     for j in jumps {
         assert!(j < 0.01, "elastic ends: a sleeper-to-sleeper change of {j}");
     }

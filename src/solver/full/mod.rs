@@ -82,6 +82,7 @@ use crate::contact::geometry::{RailPose, WheelsetPose};
 use crate::frame::Rail;
 use crate::quantity::Quantity;
 use crate::sparse::{Ordering, SpdFactor, SymPair, add_scaled};
+use crate::track::continuation::EndPoint;
 use crate::track::model::RailPoint;
 use crate::vehicle::DofKind;
 use contacts::Patch;
@@ -109,6 +110,14 @@ struct WheelAt {
     /// Off the section on elastic ends: the condensed oscillator of the
     /// continuation under it ([`super::support`]), on its vertical channel.
     support: Option<Condensed>,
+    /// Off the section on elastic ends: the lateral compliance of its rail
+    /// under the lateral force of the other wheel of its wheelset, m/N
+    /// (on the section the condensed track carries that coupling).
+    lateral_cross: f64,
+    /// Off the section on elastic ends (full model): the condensed lateral
+    /// and roll oscillators of the continuation under it, on its lateral
+    /// and roll channels.
+    lateral_support: Option<[Condensed; 2]>,
 }
 
 /// The full 3D method.
@@ -146,15 +155,19 @@ pub struct FullMethod<'a> {
     stats: Stats,
     /// Per wheel: (wheelset, rail).
     wheels: Vec<(usize, Rail)>,
-    /// Per wheel: its vertical and lateral load on its rail channels in
-    /// the last step, N (0 on the rigid track).
-    rail_loads: Vec<[f64; 2]>,
+    /// Per wheel: its vertical and lateral load (N) and roll moment (N·m)
+    /// on its rail channels in the last step (0 on the rigid track).
+    rail_loads: Vec<[f64; 3]>,
     /// Per wheel: its static load, N.
     static_q: Vec<f64>,
     /// The continuation's moving mass under the wheels off the section
     /// (elastic ends), and its state under each wheel.
     support: Option<MovingSupport>,
     under: Vec<SupportState>,
+    /// Likewise laterally and in roll (the full model's lateral and roll
+    /// continuations), and their states under each wheel.
+    lateral_support: Option<[MovingSupport; 2]>,
+    under_lateral: Vec<[SupportState; 2]>,
     /// Per wheel: beyond the continuation's reach, the depth of the rail
     /// under it but for its own force, m
     /// ([`crate::track::TrackModel::off_section_levels`]; 0 when pinned).
@@ -356,13 +369,21 @@ impl<'a> FullMethod<'a> {
                 vehicle_dofs: nv,
                 ..Default::default()
             },
-            rail_loads: vec![[0.0; 2]; n_wheels],
+            rail_loads: vec![[0.0; 3]; n_wheels],
             static_q,
             support: match track {
                 TrackRef::Flexible(m) => m.continuation().map(|w| MovingSupport::of(&w)),
                 TrackRef::Moving(_) => None,
             },
             under: vec![SupportState::default(); n_wheels],
+            lateral_support: match track {
+                TrackRef::Flexible(m) => m
+                    .lateral_continuation()
+                    .zip(m.roll_continuation())
+                    .map(|(p, t)| [MovingSupport::lateral(&p), MovingSupport::roll(&t)]),
+                TrackRef::Moving(_) => None,
+            },
+            under_lateral: vec![[SupportState::default(); 2]; n_wheels],
             off_level,
             datum,
             wheels,
@@ -413,7 +434,20 @@ impl<'a> FullMethod<'a> {
                     w.channel = None;
                 }
             }
-            TrackRef::Flexible(_) => {}
+            TrackRef::Flexible(_) => {
+                // Likewise the continuation's lateral and roll compliances
+                // (a static compliance under the creep and flange forces
+                // stalls the settling's iteration on the lagged contact
+                // geometry; the lead-in takes them up on their oscillators).
+                for w in &mut wheels {
+                    if let Some(ch) = w.channel {
+                        chs[ch + 1].compliance = 0.0;
+                        chs[ch + 2].compliance = 0.0;
+                    }
+                    w.lateral_cross = 0.0;
+                    w.lateral_support = None;
+                }
+            }
         }
         chs.extend(self.gap_channels.iter().copied());
         let dt = 2e-3;
@@ -498,6 +532,13 @@ impl<'a> FullMethod<'a> {
             self.under[c] = wa.support.map_or(SupportState::default(), |cond| {
                 self.under[c].advanced(&cond, self.rail_loads[c][0], k)
             });
+            let [l, r] = &self.under_lateral[c];
+            let loads = self.rail_loads[c];
+            self.under_lateral[c] = wa
+                .lateral_support
+                .map_or([SupportState::default(); 2], |[cl, cr]| {
+                    [l.advanced(&cl, loads[1], k), r.advanced(&cr, loads[2], k)]
+                });
         }
     }
 
@@ -505,7 +546,9 @@ impl<'a> FullMethod<'a> {
     /// step just taken (for the next step's start, `newton::fixed`).
     fn keep_rail_loads(&mut self, wheels: &[WheelAt], y: &[f64]) {
         for (load, wa) in self.rail_loads.iter_mut().zip(wheels) {
-            *load = wa.channel.map_or([0.0; 2], |ch| [y[ch], y[ch + 1]]);
+            *load = wa
+                .channel
+                .map_or([0.0; 3], |ch| [y[ch], y[ch + 1], y[ch + 2]]);
         }
     }
 
@@ -531,6 +574,10 @@ impl<'a> FullMethod<'a> {
                 .as_ref()
                 .map_or((0.0, 0.0), |i| i.at(rail, s));
             let mut support = None;
+            // Off the section, the lateral compliance from the other wheel
+            // of the wheelset ([`crate::track::continuation::LateralPair`]).
+            let mut cross = 0.0;
+            let mut lateral_support = None;
             let mut under = |mut vertical: Channel| {
                 let cond = self.support.map_or(
                     Condensed {
@@ -546,14 +593,49 @@ impl<'a> FullMethod<'a> {
             let (channel, point) = match self.track {
                 TrackRef::Flexible(m) => {
                     let (x0, x1) = m.rail_range();
+                    // Laterally and in roll, as vertically: within the
+                    // continuation's reach the end's motion carried out
+                    // and the clamped rail's compliance, beyond it the
+                    // infinite track's compliance about its undeflected
+                    // line (the other wheels' lateral forces and moments
+                    // are not carried: their influence decays within a
+                    // bogie's wheelbase).
+                    let beyond = |ep: Option<EndPoint>, far: Option<[f64; 2]>| match ep {
+                        Some(ep) => (Channel::from_end_point(&ep), ep.cross_compliance),
+                        None => {
+                            let [own, cross] = far.unwrap_or([0.0; 2]);
+                            let far = Channel {
+                                compliance: own,
+                                ..Default::default()
+                            };
+                            (far, cross)
+                        }
+                    };
+                    let mut lateral;
+                    (lateral, cross) =
+                        beyond(m.lateral_end_point(rail, s), m.far_lateral_compliance());
+                    let far_roll = m.far_roll_compliance().map(|c| [c, 0.0]);
+                    let (mut roll, _) = beyond(m.roll_end_point(rail, s), far_roll);
+                    // The wheel's own lateral and roll compliances ride on
+                    // the continuation's oscillators (as the vertical one).
+                    lateral_support = self.lateral_support.map(|[ls, rs]| {
+                        let u = &self.under_lateral[c];
+                        let cond = [
+                            ls.condense(lateral.compliance, &u[0], k),
+                            rs.condense(roll.compliance, &u[1], k),
+                        ];
+                        lateral.compliance = cond[0].compliance;
+                        roll.compliance = cond[1].compliance;
+                        cond
+                    });
                     let off = |chs: &mut Vec<Channel>, vertical: Channel| {
-                        // The continuation is vertical: laterally and in
-                        // roll the rail beyond the section is rigid.
                         let first = chs.len();
-                        chs.extend([vertical, Channel::default(), Channel::default()]);
+                        chs.extend([vertical, lateral, roll]);
                         (Some(first), None)
                     };
                     if s > x0 && s < x1 {
+                        cross = 0.0;
+                        lateral_support = None;
                         let pt = m.rail_point(rail, s).expect("inside");
                         let first = chs.len();
                         chs.push(Channel::from_dofs(
@@ -615,6 +697,8 @@ impl<'a> FullMethod<'a> {
                 irr_z,
                 irr_y,
                 support,
+                lateral_cross: cross,
+                lateral_support,
             });
         }
         out

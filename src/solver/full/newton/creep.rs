@@ -179,7 +179,10 @@ impl super::FullMethod<'_> {
             w.jac[(row, p + d.yaw)] -= dot(&g_yaw);
             let coefs: [f64; 3] =
                 std::array::from_fn(|a| (0..3).map(|k| dcr[k] * g_rail[k][a]).sum());
-            cp.through_rail(&w.dy, &mut w.jac, row, c, coefs, -1.0);
+            // The other wheel's quasi-static share beyond the section has
+            // no rate (g_rail's second row, the rail's lateral velocity).
+            let cross = dcr[0] * g_rail[0][1] + dcr[2] * g_rail[2][1];
+            cp.through_rail(&w.dy, &mut w.jac, row, c, coefs, cross, -1.0);
         }
     }
 }

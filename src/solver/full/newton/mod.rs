@@ -39,6 +39,12 @@ mod creep;
 /// From this Newton iterate on, the steps are relaxed by Aitken's factor.
 const SLOW_ITERATION: usize = 6;
 
+/// The other wheel of wheel `c`'s wheelset: the wheels are listed
+/// wheelset by wheelset, left then right.
+fn partner(c: usize) -> usize {
+    c ^ 1
+}
+
 /// Geometry of one wheel's kinematics in an iterate.
 #[derive(Clone, Copy, Debug, Default)]
 struct Kinematics {
@@ -65,7 +71,11 @@ impl Coupling<'_> {
     /// of its vertical, lateral and roll rail displacements, local
     /// compliances included) depends on the unknowns through the
     /// channel loads: adds `scale · ∂/∂x` to row `row`. `dy[pi]` holds
-    /// `∂(channel loads w, v, roll)/∂(N, F_y)` of slot `pi`.
+    /// `∂(channel loads w, v, roll)/∂(N, F_y)` of slot `pi`. Beyond the
+    /// section the other wheel's lateral force moves the rail under this
+    /// one quasi-statically: that share enters with `cross_coef` (the
+    /// lateral coefficient but for a rate, which it has none of).
+    #[allow(clippy::too_many_arguments)]
     fn through_rail(
         &self,
         dy: &[[[f64; 3]; 2]],
@@ -73,6 +83,7 @@ impl Coupling<'_> {
         row: usize,
         c: usize,
         coefs: [f64; 3],
+        cross_coef: f64,
         scale: f64,
     ) {
         let (g, chs, wheels) = (&self.g, self.chs, self.wheels);
@@ -88,6 +99,9 @@ impl Coupling<'_> {
                 }
                 for (col_off, d) in [(0usize, &dy[pi2][0]), (1, &dy[pi2][1])] {
                     let mut s = 0.0;
+                    if c2 == partner(c) {
+                        s += cross_coef * wheels[c].lateral_cross * d[1];
+                    }
                     for a in 0..3 {
                         if coefs[a] == 0.0 {
                             continue;
@@ -96,7 +110,7 @@ impl Coupling<'_> {
                         for bb in 0..3 {
                             zsum += g[(ch + a, ch2 + bb)] * d[bb];
                         }
-                        if c2 == c && a < 2 {
+                        if c2 == c {
                             zsum += chs[ch + a].compliance * d[a];
                         }
                         s += coefs[a] * zsum;
@@ -304,7 +318,8 @@ impl FullMethod<'_> {
             .iter()
             .map(|ch| (ch.value(&s.u), ch.value(&s.v), ch.value(&s.a)))
             .collect();
-        for ((wa, load), under) in wheels.iter().zip(&self.rail_loads).zip(&self.under) {
+        let loads = wheels.iter().zip(&self.rail_loads).zip(&self.under);
+        for (c, ((wa, load), under)) in loads.enumerate() {
             let Some(ch) = wa.channel else { continue };
             match wa.support {
                 // Off the section: the continuation's oscillator, its
@@ -318,7 +333,23 @@ impl FullMethod<'_> {
                 }
                 None => z_prev[ch].0 += chs[ch].compliance * load[0],
             }
-            z_prev[ch + 1].0 += chs[ch + 1].compliance * load[1];
+            match wa.lateral_support {
+                // Off the section: the lateral and roll oscillators (the
+                // other wheel's share is quasi-static, in no rate).
+                Some(cond) => {
+                    for (i, (cond, under)) in cond.iter().zip(&self.under_lateral[c]).enumerate() {
+                        z_star[ch + 1 + i] += cond.predicted;
+                        let (u, v, a) = under.kinematics();
+                        z_prev[ch + 1 + i].0 += u;
+                        z_prev[ch + 1 + i].1 += v;
+                        z_prev[ch + 1 + i].2 += a;
+                    }
+                }
+                None => {
+                    z_prev[ch + 1].0 += chs[ch + 1].compliance * load[1];
+                    z_prev[ch + 2].0 += chs[ch + 2].compliance * load[2];
+                }
+            }
         }
         let (qc, qcd, f_frame) =
             super::frame::frame_terms(&self.options.geometry, self.vehicle, self.spec.speed, xv);
@@ -462,8 +493,14 @@ impl FullMethod<'_> {
         match wa.channel {
             Some(ch) => {
                 let zw = z[ch] + chs[ch].compliance * y[ch];
-                let zl = z[ch + 1] + chs[ch + 1].compliance * y[ch + 1];
-                let zr = z[ch + 2];
+                let across = cp.wheels[partner(c)].channel.map_or(0.0, |p| y[p + 1]);
+                let (dl, dr) = (
+                    chs[ch + 1].compliance * y[ch + 1] + wa.lateral_cross * across,
+                    chs[ch + 2].compliance * y[ch + 2],
+                );
+                let (zl, zr) = (z[ch + 1] + dl, z[ch + 2] + dr);
+                // The rate: the other wheel's quasi-static share has none.
+                let (rl, rr) = (zl - wa.lateral_cross * across, zr);
                 Kinematics {
                     rail: RailPose {
                         lateral: zl + h * zr + wa.irr_y.0,
@@ -471,9 +508,9 @@ impl FullMethod<'_> {
                         roll: zr,
                     },
                     rail_rate: [
-                        vel(ch + 1, zl) + h * vel(ch + 2, zr) + vs * wa.irr_y.1,
+                        vel(ch + 1, rl) + h * vel(ch + 2, rr) + vs * wa.irr_y.1,
                         vel(ch, zw) + vs * wa.irr_z.1,
-                        vel(ch + 2, zr),
+                        vel(ch + 2, rr),
                     ],
                 }
             }
@@ -622,6 +659,7 @@ impl FullMethod<'_> {
             rn,
             c,
             [-cg, -cg * tg * side, -cg * (tg * side * h + ew * side)],
+            -cg * tg * side,
             -dn,
         );
     }

@@ -102,6 +102,75 @@ impl ConfigError {
     }
 }
 
+/// The case fields that hold a name (a built-in name or a file), as a
+/// study's `case:` and `matrix:`, a site's `case:` and a route's `defaults`
+/// hold them: see [`check_names_as_written`].
+pub const CASE_NAME_FIELDS: [&str; 8] = [
+    "name",
+    "vehicle",
+    "track",
+    "layout",
+    "irregularity",
+    "lateral_irregularity",
+    "wheel_profile",
+    "rail_profile",
+];
+
+/// Checks that the name fields `keys` of a YAML mapping read from `origin`
+/// (at YAML path `at`, empty for the top level) hold text, not a number or
+/// a boolean.
+///
+/// YAML reads an unquoted `60e1` (the built-in rail profile's name) as the
+/// number 600, `1e3` as 1000 and `true` as a boolean. A field typed as text
+/// keeps what was written, but a mapping that is copied into the case
+/// (a study's `case:` and matrix, a site's `case:`, a route's defaults)
+/// holds the number, and its name would be `600.0`: a profile or file
+/// nobody wrote. Such a value is refused with the field named and the
+/// quoted form to write instead. A matrix value that is a list is checked
+/// element by element.
+pub fn check_names_as_written(
+    map: &serde_yaml::Mapping,
+    keys: &[&str],
+    origin: &str,
+    at: &str,
+) -> Result<(), ConfigError> {
+    use serde_yaml::Value;
+    let field = |k: &str| {
+        if at.is_empty() {
+            k.to_string()
+        } else {
+            format!("{at}.{k}")
+        }
+    };
+    let bad = |path: String, key: &str, v: &Value| -> Option<ConfigError> {
+        let read = match v {
+            Value::Number(n) => format!("the number {n}"),
+            Value::Bool(b) => format!("the boolean {b}"),
+            _ => return None,
+        };
+        Some(ConfigError::new(
+            origin,
+            path,
+            format!(
+                "a name is expected, and YAML reads this unquoted value as {read} (an unquoted 60e1 is 600, 1e3 is 1000): quote the name as written, e.g. {key}: \"60e1\""
+            ),
+        ))
+    };
+    for key in keys {
+        let Some(v) = map.get(*key) else { continue };
+        if let Value::Sequence(items) = v {
+            for (i, item) in items.iter().enumerate() {
+                if let Some(e) = bad(format!("{}[{i}]", field(key)), key, item) {
+                    return Err(e);
+                }
+            }
+        } else if let Some(e) = bad(field(key), key, v) {
+            return Err(e);
+        }
+    }
+    Ok(())
+}
+
 /// Parses YAML text from `origin` (a file name for messages) into `T`.
 pub fn parse_yaml<T: DeserializeOwned>(text: &str, origin: &str) -> Result<T, ConfigError> {
     if text.trim().is_empty() {

@@ -171,6 +171,14 @@ pub fn print_reduced(r: &Reduced) {
 /// Stage 4's line: the report written.
 fn print_reported(r: &Reported) {
     let (s, out) = (&r.summary, &r.out);
+    if r.none_finished() {
+        say!(
+            "stage 4, report: no case finished: {} and {} list the failed cases and hold no verdict",
+            out.join("index.html").display(),
+            out.join("report.md").display()
+        );
+        return;
+    }
     say!(
         "stage 4, report: {} figures and {} files in {} ({:.2} s): {} and {}; {} limit check(s) fail",
         s.figures,

@@ -27,10 +27,12 @@ pub struct AssessRouteArgs {
 
 /// Runs `voidtrack assess-route`: exit 0 when every site is fine at its
 /// line speed, 1 when a site needs a restriction (or repair) or could not
-/// be assessed, 2 on an error.
+/// be assessed, 2 on an error, and when no site could be assessed or no
+/// case of the sweep finished (nothing was judged).
 pub fn run(a: AssessRouteArgs) -> anyhow::Result<Verdict> {
     let t0 = Instant::now();
     let route = Route::load(&a.route)?;
+    voidtrack::pipeline::stages::check_route_names(&route)?;
     let out = a
         .out
         .clone()
@@ -56,6 +58,12 @@ pub fn run(a: AssessRouteArgs) -> anyhow::Result<Verdict> {
                 rp.sites.iter().filter(|s| s.state.is_err()).count()
             );
         }
+        if s.none_finished() {
+            anyhow::bail!(
+                "{}",
+                s.none_finished_message(&format!("the route {} (shard {shard})", route.file.route))
+            );
+        }
         return Ok(Verdict::from_ok(s.all_ok()));
     }
     let mut command = format!("voidtrack assess-route {}", a.route.display());
@@ -63,8 +71,13 @@ pub fn run(a: AssessRouteArgs) -> anyhow::Result<Verdict> {
         command.push_str(&format!(" --out {}", o.display()));
     }
     let o = route::assess_route(&route, &out, command, &on_stage)?;
+    // A route that judged nothing is an error (exit 2): the table still
+    // shows each site's reason, --json prints nothing.
+    let nothing = voidtrack::pipeline::stages::route_judged_nothing(&o);
     if a.json {
-        say!("{}", serde_json::to_string_pretty(&o.json)?);
+        if nothing.is_none() {
+            say!("{}", serde_json::to_string_pretty(&o.json)?);
+        }
     } else {
         print_table(&o);
         say!(
@@ -79,6 +92,9 @@ pub fn run(a: AssessRouteArgs) -> anyhow::Result<Verdict> {
             o.out.display(),
             t0.elapsed().as_secs_f64()
         );
+    }
+    if let Some(why) = nothing {
+        anyhow::bail!("{why}");
     }
     Ok(Verdict::from_ok(!o.needs_action()))
 }

@@ -245,6 +245,12 @@ fn simulate_study(study: Study, args: &SimulateArgs) -> anyhow::Result<Verdict> 
             say!("  shard {shard}");
         }
     })?;
+    if s.none_finished() {
+        bail!(
+            "{}",
+            s.none_finished_message(&format!("the study {} (shard {shard})", study.file.study))
+        );
+    }
     Ok(Verdict::from_ok(s.all_ok()))
 }
 

@@ -53,11 +53,12 @@ pub fn run(a: SlurmArgs) -> anyhow::Result<Verdict> {
         && is_route(
             &std::fs::read_to_string(path).with_context(|| format!("reading {}", a.target))?,
         ) {
-        Route::load(path)?;
+        voidtrack::pipeline::stages::check_route_names(&Route::load(path)?)?;
         Target::Route(absolute(path)?)
     } else {
         // Checked now, so that a typo fails here and not on the cluster.
         let study = Study::resolve(&a.target)?;
+        voidtrack::pipeline::stages::check_study_names(&study)?;
         let n = study.plan()?.cases.len();
         if a.tasks > n {
             say!(

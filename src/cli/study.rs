@@ -79,7 +79,10 @@ pub fn run_report(a: ReportArgs) -> anyhow::Result<Verdict> {
         a.out.display()
     );
     let progress = Progress::lines();
-    stages::report_dir(&a.dir, &a.out, command, &|e| progress.stage(e))?;
+    let reported = stages::report_dir(&a.dir, &a.out, command, &|e| progress.stage(e))?;
+    if reported.none_finished() {
+        anyhow::bail!("{}", reported.none_finished_message());
+    }
     Ok(Verdict::Pass)
 }
 
@@ -126,6 +129,15 @@ pub fn run(a: RunArgs) -> anyhow::Result<Verdict> {
             print_increases(r);
         }
     })?;
+    // No case finished: an error (exit 2), before the degradation runs on
+    // a study that has no result.
+    if outcome.reduced.none_ok() {
+        anyhow::bail!(
+            "{}; the report in {} lists the failed cases and holds no verdict",
+            outcome.reduced.none_ok_message(),
+            paths.report.display()
+        );
+    }
     if study.file.degradation.is_some() {
         super::degrade::run_study(
             &study,
@@ -135,9 +147,6 @@ pub fn run(a: RunArgs) -> anyhow::Result<Verdict> {
         )?;
     }
     say!("done in {:.1} s", t0.elapsed().as_secs_f64());
-    if outcome.reduced.none_ok() {
-        anyhow::bail!("{}", outcome.reduced.none_ok_message());
-    }
     Ok(Verdict::from_ok(outcome.all_ok()))
 }
 

@@ -21,7 +21,7 @@ use super::PipelineError;
 use super::plan::{Plan, Study, StudyMeta};
 use super::results::{STUDY_FILE, read_results};
 use super::site::{Assessment, Site, assess};
-use super::sweep::{Event, Shard, SweepSummary, simulate};
+use super::sweep::{Event, Failure, Shard, SweepSummary, simulate};
 use crate::quantity::Quantity;
 use crate::reduce::{Tables, reduce_with_traces};
 use crate::report::ReportSummary;
@@ -94,19 +94,47 @@ impl Reduced {
     }
 
     /// What a study none of whose cases finished says: the counts by
-    /// status.
+    /// status, and the first case that failed (in case-list order) with
+    /// its message.
     pub fn none_ok_message(&self) -> String {
         let counts: Vec<String> = self
             .statuses
             .iter()
             .map(|(s, n)| format!("{s}: {n}"))
             .collect();
+        let n: usize = self.statuses.values().sum();
+        let all = if self.statuses.keys().all(|s| s == "error") {
+            format!("all {n} cases failed")
+        } else {
+            format!("all {n} cases failed or have no result")
+        };
+        let first = first_failed_case(&self.tables.cases)
+            .map_or(String::new(), |f| format!("; the first, {f}"));
         format!(
-            "no case of the study finished ({}): there is nothing to judge; see the errors above and the cases table in {}",
+            "no case of the study finished ({}): {all}{first}; there is nothing to judge; see the cases table in {}",
             counts.join(", "),
             self.out.display()
         )
     }
+}
+
+/// The first case of a reduced case table (in case-list order) that did
+/// not finish ok, as `` `name` (id): error ``; `None` when every case did.
+pub fn first_failed_case(cases: &polars::prelude::DataFrame) -> Option<String> {
+    use crate::table::strs;
+    let (status, names, ids, errors) = (
+        strs(cases, "status").ok()?,
+        strs(cases, "case_name").ok()?,
+        strs(cases, "case_id").ok()?,
+        strs(cases, "error").ok()?,
+    );
+    let i = (0..cases.height()).find(|&i| status[i].as_deref() != Some("ok"))?;
+    Some(format!(
+        "`{}` ({}): {}",
+        names[i].as_deref().unwrap_or_default(),
+        ids[i].as_deref().unwrap_or_default(),
+        errors[i].as_deref().unwrap_or("no result file")
+    ))
 }
 
 /// One voided case's maxima and their increases against its nominal twin.
@@ -140,6 +168,35 @@ pub struct Reported {
     pub out: PathBuf,
     /// Wall time of the report, s.
     pub wall_time_s: f64,
+    /// The first case that did not finish ok ([`first_failed_case`]).
+    pub first_failure: Option<String>,
+}
+
+impl Reported {
+    /// True when no case of the report finished: the report says so and
+    /// judges nothing; the command is an error (exit 2), not a verdict.
+    pub fn none_finished(&self) -> bool {
+        self.summary.none_finished()
+    }
+
+    /// What a report none of whose cases finished says: the counts by
+    /// status and the first failure.
+    pub fn none_finished_message(&self) -> String {
+        let counts: Vec<String> = self
+            .summary
+            .statuses
+            .iter()
+            .map(|(s, n)| format!("{s}: {n}"))
+            .collect();
+        format!(
+            "no case of the study finished ({}){}; there is nothing to judge: the report in {} lists the failed cases and holds no verdict",
+            counts.join(", "),
+            self.first_failure
+                .as_ref()
+                .map_or(String::new(), |f| format!("; the first, {f}")),
+            self.out.display()
+        )
+    }
 }
 
 /// Where `run_study` writes.
@@ -223,6 +280,38 @@ pub(crate) fn check_folder(path: &Path, what: &str) -> Result<(), PipelineError>
     Ok(())
 }
 
+/// Checks that the name fields of a study's `case:` and of each matrix
+/// row were written as text ([`crate::config::check_names_as_written`]):
+/// an unquoted `rail_profile: 60e1` is refused with the field named, not
+/// run as profile `600.0`.
+pub fn check_study_names(study: &Study) -> Result<(), PipelineError> {
+    use crate::config::{CASE_NAME_FIELDS, check_names_as_written};
+    let f = &study.file;
+    check_names_as_written(&f.case, &CASE_NAME_FIELDS, &study.origin, "case")?;
+    for (i, row) in f.matrix.iter().enumerate() {
+        check_names_as_written(
+            row,
+            &CASE_NAME_FIELDS,
+            &study.origin,
+            &format!("matrix[{i}]"),
+        )?;
+    }
+    Ok(())
+}
+
+/// The same for a route's `defaults` (its site fields that name a file or
+/// a built-in, and its `case:`).
+pub fn check_route_names(route: &super::route::Route) -> Result<(), PipelineError> {
+    use crate::config::{CASE_NAME_FIELDS, check_names_as_written};
+    let d = &route.file.defaults;
+    let site_names = ["vehicle", "track", "standard", "limits", "layout"];
+    check_names_as_written(d, &site_names, &route.origin, "defaults")?;
+    if let Some(serde_yaml::Value::Mapping(case)) = d.get("case") {
+        check_names_as_written(case, &CASE_NAME_FIELDS, &route.origin, "defaults.case")?;
+    }
+    Ok(())
+}
+
 /// Stages 1 and 2: plans `study` and runs the cases of `shard` into
 /// results folder `out` (a rerun skips the finished cases).
 pub fn simulate_study(
@@ -232,6 +321,7 @@ pub fn simulate_study(
     on_event: OnStage<'_>,
 ) -> Result<(Plan, SweepSummary), PipelineError> {
     let t0 = Instant::now();
+    check_study_names(study)?;
     let plan = study.plan()?;
     check_plan_inputs(&plan)?;
     on_event(&Stage::Planned {
@@ -342,6 +432,7 @@ fn write_report(
         summary,
         out: out.to_path_buf(),
         wall_time_s: t0.elapsed().as_secs_f64(),
+        first_failure: first_failed_case(&tables.cases),
     })
 }
 
@@ -410,14 +501,27 @@ pub fn run_study(
 }
 
 /// Assesses `site` ([`assess`]), its cases run into results folder `keep`
-/// (a rerun resumes), or into a temporary folder removed afterwards.
+/// (a rerun resumes), or into a temporary folder removed afterwards. A
+/// site none of whose cases finished is an error, not an assessment: with
+/// no simulated result, "repair before traffic" would be a verdict drawn
+/// from failed runs.
 pub fn assess_site(
     site: &Site,
     keep: Option<&Path>,
     on_event: OnStage<'_>,
 ) -> Result<Assessment, PipelineError> {
-    let on_case = |e: &Event<'_>| on_event(&Stage::Case(e));
-    match keep {
+    crate::config::check_names_as_written(
+        &site.file.case,
+        &crate::config::CASE_NAME_FIELDS,
+        &site.origin,
+        "case",
+    )?;
+    let tally = Tally::default();
+    let on_case = |e: &Event<'_>| {
+        tally.see(e);
+        on_event(&Stage::Case(e))
+    };
+    let assessment = match keep {
         Some(out) => assess(site, out, &on_case),
         None => {
             let out = std::env::temp_dir().join(format!(
@@ -428,6 +532,92 @@ pub fn assess_site(
             let result = assess(site, &out, &on_case);
             let _ = std::fs::remove_dir_all(&out);
             result
+        }
+    }?;
+    let sweep = tally.summary();
+    if sweep.none_finished() {
+        return Err(PipelineError::Results(format!(
+            "{} ({}); `voidtrack check` judges its layout against the standard without simulating",
+            sweep.none_finished_message(&format!("the site {}", site.file.site)),
+            site.origin
+        )));
+    }
+    Ok(assessment)
+}
+
+/// Why a route judged none of its sites, when it did not: no site could
+/// be assessed (each has bad readings or inputs: the first is named), or
+/// not one case of the sweep finished. Either is an error (exit 2), not a
+/// verdict; `None` when some site was judged from finished cases.
+pub fn route_judged_nothing(o: &super::route::RouteOutcome) -> Option<String> {
+    let j = &o.json;
+    if j.sites_read > 0 && j.assessed == 0 {
+        let first = j.not_assessed.first().map_or(String::new(), |n| {
+            format!("; the first, {}: {}", n.site, n.reason)
+        });
+        return Some(format!(
+            "no site of the route {} could be assessed: all {} sites have bad readings or inputs{first}; there is nothing to judge (the route table in {} lists each site's reason)",
+            j.route,
+            j.sites_read,
+            o.out.display()
+        ));
+    }
+    o.sweep.none_finished().then(|| {
+        format!(
+            "{}; the route table in {} gives each site's failure as its governing reason, not a verdict to act on",
+            o.sweep
+                .none_finished_message(&format!("the route {}", j.route)),
+            o.out.display()
+        )
+    })
+}
+
+/// A sweep's outcome gathered from its events, for a caller the sweep's
+/// [`SweepSummary`] does not reach.
+#[derive(Default)]
+struct Tally(std::sync::Mutex<Tallied>);
+
+/// Cases in the shard, skipped as finished, and the failures with their
+/// case-list index.
+type Tallied = (usize, usize, Vec<(usize, Failure)>);
+
+impl Tally {
+    fn see(&self, e: &Event<'_>) {
+        let mut t = self.0.lock().unwrap_or_else(|p| p.into_inner());
+        match e {
+            Event::Start {
+                in_shard, skipped, ..
+            } => {
+                t.0 = *in_shard;
+                t.1 = *skipped;
+            }
+            Event::Done {
+                case,
+                error: Some(m),
+                ..
+            } => t.2.push((
+                case.index,
+                Failure {
+                    id: case.id.clone(),
+                    name: case.name.clone(),
+                    message: m.to_string(),
+                },
+            )),
+            Event::Done { .. } => {}
+        }
+    }
+
+    fn summary(self) -> SweepSummary {
+        let (in_shard, skipped, mut failures) =
+            self.0.into_inner().unwrap_or_else(|p| p.into_inner());
+        failures.sort_by_key(|f| f.0);
+        SweepSummary {
+            total: in_shard,
+            in_shard,
+            skipped,
+            ran: in_shard - skipped,
+            failures: failures.into_iter().map(|f| f.1).collect(),
+            wall_time_s: 0.0,
         }
     }
 }

@@ -135,6 +135,26 @@ impl SweepSummary {
     pub fn all_ok(&self) -> bool {
         self.failures.is_empty()
     }
+
+    /// True when the shard has cases and every one of them failed in this
+    /// run: nothing to judge, an error (exit 2), not a verdict. (A case
+    /// that finished ok before is skipped, never failed, so none was.)
+    pub fn none_finished(&self) -> bool {
+        self.in_shard > 0 && self.skipped == 0 && self.failures.len() == self.in_shard
+    }
+
+    /// What a sweep none of whose cases finished says: how many failed and
+    /// the first of them (in case-list order) with its message; `what`
+    /// names the cases (`the study quick`, `the route r`).
+    pub fn none_finished_message(&self, what: &str) -> String {
+        let first = self.failures.first().map_or(String::new(), |f| {
+            format!("; the first, `{}` ({}): {}", f.name, f.id, f.message)
+        });
+        format!(
+            "no case of {what} finished: all {} cases failed{first}; there is nothing to judge",
+            self.in_shard
+        )
+    }
 }
 
 fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {

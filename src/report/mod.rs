@@ -6,7 +6,9 @@
 //! figures `fig-*.svg`, and CSV tables: `maxima.csv`, `distribution.csv`,
 //! `trends.csv`, `cases.csv` (as reduced), `compliance.csv` (each layout at
 //! each speed band of the standard), `limit-checks.csv` (each case against
-//! each engineering limit) and `receptance.csv`.
+//! each engineering limit) and `receptance.csv`. A study none of whose
+//! cases finished gets only its opening (saying so, with the failed cases)
+//! and `cases.csv`: no figure, table or verdict.
 //!
 //! Figures, after the seed's: the force distribution around the void
 //! (Fig. 9; per sleeper i−3..i+3 as a percentage of the nominal twin's value
@@ -74,6 +76,13 @@ pub struct ReportSummary {
     pub figures: usize,
 }
 
+impl ReportSummary {
+    /// True when no case of the report finished: it holds no verdict.
+    pub fn none_finished(&self) -> bool {
+        !self.statuses.contains_key("ok")
+    }
+}
+
 /// Writes the report of `tables` into `out`.
 pub fn write(
     input: &ReportInput,
@@ -86,6 +95,9 @@ pub fn write(
     let statuses = summary::status_counts(&tables.cases)?;
     let layouts = of_layouts(&input.criteria, &input.layouts, &tables.cases)?;
     summary::section(&mut draft, input, &tables.cases, &statuses, &layouts)?;
+    if !statuses.contains_key("ok") {
+        return write_no_result(draft, input, tables, out, statuses);
+    }
     let df = compliance::section(&mut draft, &layouts)?;
     write_table(out, "compliance", df, &mut files)?;
 
@@ -103,7 +115,12 @@ pub fn write(
     if tables.traces.height() > 0 {
         traces::section(&mut draft, tables)?;
     }
-    let (checks, limit_failures) = limits::section(&mut draft, input, &tables.maxima)?;
+    let unfinished = statuses
+        .iter()
+        .filter(|(k, _)| k.as_str() != "ok")
+        .map(|(_, n)| n)
+        .sum();
+    let (checks, limit_failures) = limits::section(&mut draft, input, &tables.maxima, unfinished)?;
     write_table(out, "limit-checks", checks, &mut files)?;
     // Fig. 3.
     if let Some(track) = &input.track {
@@ -130,6 +147,37 @@ pub fn write(
         statuses,
         limit_failures,
         figures: draft.figures.len(),
+    })
+}
+
+/// The report of a study none of whose cases finished: the opening (the
+/// study, a paragraph saying that no case finished, the failed cases with
+/// their errors) and `cases.csv`; no figure, table or verdict, since there
+/// is no result to judge ("0 of 0 checks fail" would be one).
+fn write_no_result(
+    mut draft: Draft,
+    input: &ReportInput,
+    tables: &Tables,
+    out: &Path,
+    statuses: BTreeMap<String, usize>,
+) -> Result<ReportSummary, ReportError> {
+    draft.push(doc::Block::Heading(2, "Files".into()));
+    draft.push(doc::Block::List(vec![
+        "`cases.csv`: every case with its inputs (`case_json`), status and error.".into(),
+    ]));
+    let mut files = Vec::new();
+    write_table(out, "cases", tables.cases.clone(), &mut files)?;
+    let md = doc::markdown(&draft.blocks);
+    write_bytes_atomic(&out.join("report.md"), md.as_bytes())?;
+    files.push(out.join("report.md"));
+    let html = doc::html(&input.title, &draft.blocks);
+    write_bytes_atomic(&out.join("index.html"), html.as_bytes())?;
+    files.push(out.join("index.html"));
+    Ok(ReportSummary {
+        files,
+        statuses,
+        limit_failures: 0,
+        figures: 0,
     })
 }
 

@@ -641,3 +641,281 @@ fn a_legal_coarse_time_step_is_honoured() {
         serde_json::from_str(&std::fs::read_to_string(d.join("o/summary.json")).unwrap()).unwrap();
     assert_eq!(summary["dt_s"].as_f64(), Some(1e-3), "{summary}");
 }
+
+// ------------------------------------------------ a study that judges nothing
+
+/// An irregularity file whose positions go backwards: it is read when a
+/// case runs, so every case that names it fails at the simulate stage.
+const BAD_IRREGULARITY: &str = "position_m,vertical_mm\n0,0\n2,0.1\n1,0\n";
+
+/// Runs `args` in `dir`: (exit code, stdout, stderr).
+fn run_out(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let out = voidtrack().current_dir(dir).args(args).output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Issue 13, class 5: "a study whose every case fails exits 2 (an error),
+/// not 1 (a verdict), and its report does not say '0 of 0 checks fail'".
+/// Every command that sweeps cases (`run`, `simulate`, `reduce`, `report`,
+/// `assess`, `assess-route` with and without `--shard`) exits 2 with all N
+/// cases failed and the first failure named; the report says that no case
+/// finished, lists the failures and holds no figure, table or verdict; a
+/// site is not told to "repair before traffic" from failed runs.
+#[test]
+fn a_study_site_or_route_none_of_whose_cases_finish_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("bad.csv"), BAD_IRREGULARITY).unwrap();
+    std::fs::write(
+        d.join("s.yaml"),
+        "study: all-fail\ncase: {vehicle: class91, sleepers: 30, outputs: {histories: false}, irregularity: bad.csv}\nlayouts: [{name: one-void, pattern: V}]\nmatrix:\n  - {speed: [60 mph, 100 mph]}\n",
+    )
+    .unwrap();
+    let first = "the first, `nominal, 60 mph`";
+    let why = "bad.csv: field `line 4`: positions must increase";
+    let (code, out, err) = run_out(d, &["run", "s.yaml", "--out", "rep", "--results", "res"]);
+    assert_eq!(code, Some(2), "{out}{err}");
+    for part in ["all 4 cases failed", first, why, "no verdict"] {
+        assert!(err.contains(part), "no {part:?} in: {err}");
+    }
+    let md = std::fs::read_to_string(d.join("rep/report.md")).unwrap();
+    let html = std::fs::read_to_string(d.join("rep/index.html")).unwrap();
+    for page in [&md, &html] {
+        assert!(
+            page.contains("No case finished") && page.contains("positions must increase"),
+            "{page}"
+        );
+        for verdict in [
+            "checks fail",
+            "complies",
+            "Maxima",
+            "<svg",
+            "Engineering limits",
+        ] {
+            assert!(!page.contains(verdict), "{verdict:?} in: {page}");
+        }
+    }
+    let mut files: Vec<String> = std::fs::read_dir(d.join("rep"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    assert_eq!(files, ["cases.csv", "index.html", "report.md"]);
+    for args in [
+        &["simulate", "s.yaml", "--out", "res2"][..],
+        &["reduce", "res"],
+        &["report", "res", "--out", "rep2"],
+    ] {
+        let (code, out, err) = run_out(d, args);
+        assert_eq!(code, Some(2), "{args:?}: {out}{err}");
+        assert!(err.contains(first) && err.contains(why), "{args:?}: {err}");
+    }
+    // A site: every case fails, so no recommendation (it would be "repair").
+    std::fs::write(
+        d.join("site.yaml"),
+        "site: all-fail\nline_speed: 125 mph\nradius: tangent\nvehicle: class91\ntrack: ballasted-60e1\nballast_stiffness: 60 kN/mm\nlayout: SSSVSSS\ncase: {sleepers: 30, irregularity: bad.csv}\n",
+    )
+    .unwrap();
+    for args in [
+        &["assess", "site.yaml"][..],
+        &["assess", "site.yaml", "--json"],
+    ] {
+        let (code, out, err) = run_out(d, args);
+        assert_eq!(code, Some(2), "{args:?}: {out}{err}");
+        assert!(
+            err.contains("no case of the site all-fail finished: all 6 cases failed")
+                && err.contains(why),
+            "{err}"
+        );
+        assert!(!out.contains("repair"), "{out}");
+    }
+    // A route of two such sites, in one sweep and as a shard.
+    std::fs::write(
+        d.join("sites.csv"),
+        "site,title,position_km\nsa,a,1.0\nsb,b,2.0\n",
+    )
+    .unwrap();
+    let mut readings = "site,sleeper,position_m,gap_mm,status\n".to_string();
+    for s in ["sa", "sb"] {
+        for i in 0..7 {
+            let gap = if i == 3 { 8.0 } else { 0.0 };
+            readings.push_str(&format!("{s},{i},{:.2},{gap},sound\n", 0.65 * i as f64));
+        }
+    }
+    std::fs::write(d.join("readings.csv"), readings).unwrap();
+    let route = "route: all-fail\nsites: sites.csv\nreadings: readings.csv\ndefaults:\n  line_speed: 125 mph\n  radius: tangent\n  vehicle: class91\n  ballast_stiffness: 60 kN/mm\n";
+    std::fs::write(
+        d.join("route.yaml"),
+        format!("{route}  case: {{sleepers: 30, irregularity: bad.csv}}\n"),
+    )
+    .unwrap();
+    for args in [
+        &["assess-route", "route.yaml", "--out", "r1"][..],
+        &["assess-route", "route.yaml", "--out", "r1", "--json"],
+        &[
+            "assess-route",
+            "route.yaml",
+            "--out",
+            "r2",
+            "--shard",
+            "1/1",
+        ],
+    ] {
+        let (code, out, err) = run_out(d, args);
+        assert_eq!(code, Some(2), "{args:?}: {out}{err}");
+        assert!(
+            err.contains("no case of the route all-fail") && err.contains("all 6 cases failed"),
+            "{args:?}: {err}"
+        );
+        assert!(!out.contains("\"sites\""), "{args:?}: {out}");
+    }
+    // A route none of whose sites could be assessed judges nothing either.
+    std::fs::write(
+        d.join("route2.yaml"),
+        route.replace("  ballast_stiffness: 60 kN/mm\n", ""),
+    )
+    .unwrap();
+    let (code, out, err) = run_out(d, &["assess-route", "route2.yaml", "--out", "r3"]);
+    assert_eq!(code, Some(2), "{out}{err}");
+    assert!(
+        err.contains("no site of the route all-fail could be assessed: all 2 sites")
+            && err.contains("the first, sa: sites.csv, line 2")
+            && err.contains("ballast_stiffness"),
+        "{err}"
+    );
+}
+
+/// A study SOME of whose cases fail is a verdict (exit 1), as before: its
+/// report lists the failed cases and says that the limit checks are over
+/// the finished cases only.
+#[test]
+fn a_study_some_of_whose_cases_fail_is_a_verdict_that_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("bad.csv"), BAD_IRREGULARITY).unwrap();
+    std::fs::write(
+        d.join("s.yaml"),
+        "study: some-fail\ncase: {vehicle: class91, sleepers: 30, outputs: {histories: false}}\nlayouts: [{name: one-void, pattern: V}]\nmatrix:\n  - {speed: 100 mph}\n  - {speed: 60 mph, irregularity: bad.csv}\n",
+    )
+    .unwrap();
+    let (code, out, err) = run_out(d, &["run", "s.yaml", "--out", "rep", "--results", "res"]);
+    assert_eq!(code, Some(1), "{out}{err}");
+    let md = std::fs::read_to_string(d.join("rep/report.md")).unwrap();
+    assert!(
+        md.contains("## Failed cases") && md.contains("positions must increase"),
+        "{md}"
+    );
+    assert!(
+        md.contains(
+            "checks fail (of the finished cases: the 2 cases that did not finish are not checked)"
+        ),
+        "{md}"
+    );
+    assert!(!md.contains("No case finished"), "{md}");
+}
+
+/// YAML reads an unquoted `60e1` (the built-in rail profile's name) as the
+/// number 600. A case file's text field keeps what was written; a study's
+/// `case:` and matrix, a site's `case:` and a route's defaults, which are
+/// copied into the cases, would have run profile `600.0`: each is refused
+/// naming the field and the quoted form. Quoted, the name is honoured.
+#[test]
+fn an_unquoted_name_that_yaml_reads_as_a_number_is_refused_naming_the_field() {
+    use voidtrack::pipeline::plan::Study;
+    // Honoured where the field is text.
+    let c = voidtrack::case::CaseFile::from_yaml(
+        "vehicle: class91\nspeed: 100 mph\nrail_profile: 60e1\n",
+        "c.yaml",
+    )
+    .unwrap();
+    assert_eq!(c.rail_profile, "60e1");
+    let quoted = "study: q\ncase: {vehicle: class91, rail_profile: \"60e1\"}\nlayouts: [{name: v, pattern: V}]\nmatrix:\n  - {speed: 100 mph, wheel_profile: \"1e3\"}\n";
+    let plan = Study::parse(quoted, "q.yaml", None)
+        .unwrap()
+        .plan()
+        .unwrap();
+    assert!(
+        plan.cases
+            .iter()
+            .all(|c| c.case.rail_profile == "60e1" && c.case.wheel_profile == "1e3")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let study = |case: &str, row: &str| {
+        format!(
+            "study: n\ncase: {{vehicle: class91, sleepers: 30{case}}}\nlayouts: [{{name: v, pattern: V}}]\nmatrix:\n  - {{speed: 100 mph{row}}}\n"
+        )
+    };
+    let mut runs: Vec<(String, Vec<&str>, &str)> = Vec::new();
+    for (k, (case, row, field)) in [
+        (", rail_profile: 60e1", "", "case.rail_profile"),
+        (", wheel_profile: 1e3", "", "case.wheel_profile"),
+        (", track: 1E2", "", "case.track"),
+        (
+            "",
+            ", rail_profile: [uic60, 60e1]",
+            "matrix[0].rail_profile[1]",
+        ),
+        ("", ", vehicle: true", "matrix[0].vehicle"),
+        ("", ", irregularity: 12", "matrix[0].irregularity"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let f = format!("s{k}.yaml");
+        std::fs::write(d.join(&f), study(case, row)).unwrap();
+        runs.push((
+            f.clone(),
+            vec!["run", "--out", "rep", "--results", "res"],
+            field,
+        ));
+        runs.push((f.clone(), vec!["simulate", "--out", "res"], field));
+        runs.push((f, vec!["slurm", "--tasks", "2", "--out", "sl"], field));
+    }
+    std::fs::write(
+        d.join("site.yaml"),
+        "site: n\nline_speed: 125 mph\nradius: tangent\nvehicle: class91\ntrack: ballasted-60e1\nballast_stiffness: 60 kN/mm\nlayout: SSVSS\ncase: {rail_profile: 60e1}\n",
+    )
+    .unwrap();
+    runs.push(("site.yaml".into(), vec!["assess"], "case.rail_profile"));
+    std::fs::write(d.join("sites.csv"), "site,title,position_km\nsa,a,1.0\n").unwrap();
+    std::fs::write(
+        d.join("readings.csv"),
+        "site,sleeper,position_m,gap_mm,status\nsa,0,0,0,sound\nsa,1,0.65,8,sound\nsa,2,1.3,0,sound\n",
+    )
+    .unwrap();
+    let route = "route: n\nsites: sites.csv\nreadings: readings.csv\ndefaults:\n  line_speed: 125 mph\n  radius: tangent\n  ballast_stiffness: 60 kN/mm\n";
+    for (k, (extra, field)) in [
+        (
+            "  vehicle: class91\n  case: {rail_profile: 60e1}\n",
+            "defaults.case.rail_profile",
+        ),
+        ("  vehicle: 60e1\n", "defaults.vehicle"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let f = format!("route{k}.yaml");
+        std::fs::write(d.join(&f), format!("{route}{extra}")).unwrap();
+        runs.push((f.clone(), vec!["assess-route", "--out", "ro"], field));
+        runs.push((f, vec!["slurm", "--tasks", "2", "--out", "sl"], field));
+    }
+    for (file, args, field) in &runs {
+        let mut a = vec![args[0], file.as_str()];
+        a.extend(&args[1..]);
+        let t0 = Instant::now();
+        let (code, out, err) = run_out(d, &a);
+        assert_eq!(code, Some(2), "{a:?}: {out}{err}");
+        for part in [file.as_str(), &format!("field `{field}`"), "quote the name"] {
+            assert!(err.contains(part), "{a:?}: no {part:?} in: {err}");
+        }
+        assert!(t0.elapsed() < Duration::from_secs(5), "{a:?}");
+        for written in ["rep", "res", "sl", "ro"] {
+            assert!(!d.join(written).exists(), "{a:?} wrote {written}");
+        }
+    }
+}

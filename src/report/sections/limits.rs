@@ -12,13 +12,16 @@ use polars::prelude::*;
 use std::collections::{BTreeMap, BTreeSet};
 
 /// The limits section; returns the check table as `limit-checks.csv` has
-/// it and the number of failed checks.
+/// it and the number of failed checks. `unfinished` cases (failed or
+/// without a result) have no maxima: the count of checks says they are
+/// not in it.
 pub fn section(
     doc: &mut Draft,
     input: &ReportInput,
     maxima: &DataFrame,
+    unfinished: usize,
 ) -> Result<(DataFrame, usize), ReportError> {
-    let (blocks, checks, failures) = limits_section(input, maxima)?;
+    let (blocks, checks, failures) = limits_section(input, maxima, unfinished)?;
     doc.extend(blocks);
     let checks = checks
         .lazy()
@@ -54,6 +57,7 @@ pub fn section(
 fn limits_section(
     input: &ReportInput,
     maxima: &DataFrame,
+    unfinished: usize,
 ) -> Result<(Vec<Block>, DataFrame, usize), ReportError> {
     let checks = input.criteria.limits.check(maxima)?;
     let ids = strs(&checks, "case_id")?;
@@ -121,10 +125,18 @@ fn limits_section(
             )
         } else {
             format!(
-                "Each case's largest value against each limit of `{}` (value, utilisation = value / limit, verdict). {} of {} checks fail.",
+                "Each case's largest value against each limit of `{}` (value, utilisation = value / limit, verdict). {} of {} checks fail{}.",
                 input.criteria.limits.origin,
                 failures,
-                checks.height()
+                checks.height(),
+                match unfinished {
+                    0 => String::new(),
+                    1 => " (of the finished cases: the case that did not finish is not checked)"
+                        .into(),
+                    n => format!(
+                        " (of the finished cases: the {n} cases that did not finish are not checked)"
+                    ),
+                }
             )
         }),
         Block::Table { header, rows },

@@ -1,6 +1,8 @@
 //! The opening of the report: the study in one paragraph (its cases by
 //! status, voided and nominal, its standard, limits and sites, the program
-//! and the command that regenerates the report) and the cases that failed.
+//! and the command that regenerates the report) and the cases that failed;
+//! when none finished, a paragraph that says so (and the report stops
+//! there: see [`crate::report::write`]).
 
 use crate::report::columns::site_text;
 use crate::report::doc::{Block, Draft};
@@ -56,11 +58,28 @@ pub fn section(
         input.program,
         input.command
     )));
+    if !statuses.contains_key("ok") {
+        doc.push(no_result(statuses));
+    }
     if let Some(errors) = failed_cases(cases)? {
         doc.push(Block::Heading(2, "Failed cases".into()));
         doc.push(Block::List(errors));
     }
     Ok(())
+}
+
+/// The paragraph of a report none of whose cases finished: it says so,
+/// and that the report judges nothing.
+fn no_result(statuses: &BTreeMap<String, usize>) -> Block {
+    let n: usize = statuses.values().sum();
+    Block::Para(format!(
+        "No case finished: not one of the {n} cases has a result ({}), so this report holds no verdict: no maxima, figures, trends, comparison with the standard or limit checks. The failed cases are listed below with their errors; correct them and regenerate the report.",
+        statuses
+            .iter()
+            .map(|(k, v)| format!("{v} {k}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))
 }
 
 /// The number of voided cases.

@@ -26,14 +26,20 @@ pub struct ContactArgs {
     command: ContactCommand,
 }
 
+// A negative number after a flag (`--mu -1`, `--xi -0.001`) is its value,
+// for its parser to judge, not an unknown flag (the binary joins such
+// values only for the first level of subcommands).
 #[derive(clap::Subcommand)]
 enum ContactCommand {
     /// Contact geometry of a wheelset on its rails over a range of lateral
     /// shifts: a CSV table and the equivalent conicity
+    #[command(allow_negative_numbers = true)]
     Geometry(GeometryArgs),
     /// Hertz contact ellipse, approach, maximum pressure and C_H
+    #[command(allow_negative_numbers = true)]
     Hertz(HertzArgs),
     /// Creep forces on an elliptic patch (FASTSIM or Kalker's linear theory)
+    #[command(allow_negative_numbers = true)]
     Creep(CreepArgs),
 }
 

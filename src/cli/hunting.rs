@@ -119,6 +119,13 @@ pub fn run(a: HuntingArgs) -> anyhow::Result<Verdict> {
             anyhow::bail!("{flag} {}", r.message(&format!("{:.1} km/h", v.kmh())));
         }
     }
+    let f = &voidtrack::ranges::FRICTION;
+    if !f.contains(a.friction) {
+        anyhow::bail!(
+            "--friction {}",
+            f.message(&voidtrack::ranges::shown(a.friction, ""))
+        );
+    }
     if a.from.0 >= a.to.0 {
         anyhow::bail!(
             "--from {:.1} km/h must be below --to {:.1} km/h: the search runs from the lower speed up",

@@ -48,6 +48,19 @@ pub fn run(a: SlurmArgs) -> anyhow::Result<Verdict> {
     if let Some(t) = &a.time {
         check_time(t).map_err(anyhow::Error::msg)?;
     }
+    // The partition goes into the scripts' #SBATCH lines: a name (or a
+    // comma-separated list of names), so that no quote or line break can
+    // end the directive and start a command in the job script.
+    if let Some(p) = &a.partition {
+        for part in p.split(',') {
+            voidtrack::config::check_name(
+                part,
+                "Slurm partition",
+                "it is written into the job scripts; several are separated by commas, e.g. short,long",
+            )
+            .map_err(|e| anyhow::anyhow!("--partition {}", e.replace('\n', "\\n")))?;
+        }
+    }
     let path = Path::new(&a.target);
     let target = if path.is_file()
         && is_route(

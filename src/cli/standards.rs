@@ -105,6 +105,20 @@ pub struct LayoutsArgs {
     pub out: PathBuf,
 }
 
+/// `--spacing` within the range of a track file's sleeper spacing.
+fn check_spacing(spacing: Option<Length>) -> anyhow::Result<()> {
+    let r = &voidtrack::ranges::track::SLEEPER_SPACING;
+    match spacing {
+        Some(s) if !r.contains(s.0) => {
+            bail!(
+                "--spacing {}",
+                r.message(&voidtrack::ranges::shown(s.0, "m"))
+            )
+        }
+        _ => Ok(()),
+    }
+}
+
 /// An S/V string, or a CSV file.
 fn read_layout(
     standard: &Standard,
@@ -122,6 +136,7 @@ fn read_layout(
         return Ok(Layout::load_csv(path)?);
     }
     if arg.trim().is_empty() || is_pattern(arg) {
+        check_spacing(spacing)?;
         return Ok(standard.layout_from_pattern(arg, spacing.unwrap_or(Length(0.65)), void_gap)?);
     }
     bail!(
@@ -252,6 +267,7 @@ fn print_verdict(
 /// Runs `voidtrack layouts`.
 pub fn layouts(a: LayoutsArgs) -> anyhow::Result<Verdict> {
     let standard = Standard::resolve(&a.standard)?;
+    check_spacing(Some(a.spacing))?;
     let request = GenerateRequest {
         context: a.context.context(),
         sleepers: a.sleepers,

@@ -58,13 +58,31 @@ impl TrackArgs {
         let src = resolve(Kind::Track, &self.track)?;
         let params = TrackParams::from_yaml(&src.text, &src.origin)?;
         let mut o = TrackOptions::defaults(&params);
+        // Each flag within the range the same field of a case has
+        // (`voidtrack::ranges`), checked here, naming the flag.
+        use voidtrack::ranges::{BALLAST_STIFFNESS, ELEMENTS_PER_BAY, SLEEPERS, shown};
         if let Some(n) = self.sleepers {
+            if !SLEEPERS.contains(n as f64) {
+                anyhow::bail!("--sleepers {}", SLEEPERS.message(&n.to_string()));
+            }
             o.sleepers = n;
         }
         if let Some(e) = self.elements_per_bay {
+            if !ELEMENTS_PER_BAY.contains(e as f64) {
+                anyhow::bail!(
+                    "--elements-per-bay {}",
+                    ELEMENTS_PER_BAY.message(&e.to_string())
+                );
+            }
             o.elements_per_bay = e;
         }
         if let Some(k) = self.ballast_stiffness {
+            if !BALLAST_STIFFNESS.contains(k.0) {
+                anyhow::bail!(
+                    "--ballast-stiffness {}",
+                    BALLAST_STIFFNESS.message(&shown(k.0 * 1e-6, "kN/mm"))
+                );
+            }
             o.ballast_stiffness = k.0;
         }
         Ok((params, o))

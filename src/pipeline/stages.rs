@@ -510,12 +510,7 @@ pub fn assess_site(
     keep: Option<&Path>,
     on_event: OnStage<'_>,
 ) -> Result<Assessment, PipelineError> {
-    crate::config::check_names_as_written(
-        &site.file.case,
-        &crate::config::CASE_NAME_FIELDS,
-        &site.origin,
-        "case",
-    )?;
+    check_site_fields(site)?;
     let tally = Tally::default();
     let on_case = |e: &Event<'_>| {
         tally.see(e);
@@ -570,6 +565,35 @@ pub fn route_judged_nothing(o: &super::route::RouteOutcome) -> Option<String> {
             o.out.display()
         )
     })
+}
+
+/// The site fields that are refused later without the site file's name
+/// unless checked here: the name fields of its `case:` as written
+/// ([`crate::config::check_names_as_written`]), and its `gap` (of each V of
+/// an S/V layout) in the range the study it becomes has for it (above 0,
+/// at most 100 mm): a 300 mm gap was refused by the standard as "void gap
+/// must be 0 to 100 mm", naming neither the file nor the field.
+fn check_site_fields(site: &Site) -> Result<(), PipelineError> {
+    crate::config::check_names_as_written(
+        &site.file.case,
+        &crate::config::CASE_NAME_FIELDS,
+        &site.origin,
+        "case",
+    )?;
+    if let Some(g) = site.file.gap
+        && !(g.0 > 0.0 && crate::ranges::GAP.contains(g.0))
+    {
+        return Err(crate::config::ConfigError::new(
+            &site.origin,
+            "gap",
+            format!(
+                "must be > 0 mm and at most 100 mm; got {}",
+                crate::ranges::shown(g.mm(), "mm")
+            ),
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// A sweep's outcome gathered from its events, for a caller the sweep's

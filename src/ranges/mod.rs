@@ -102,7 +102,7 @@ pub const DT: Range = Range {
 /// The ballast stiffness per sleeper end.
 pub const BALLAST_STIFFNESS: Range = Range {
     field: "ballast_stiffness",
-    input: "case, site, study",
+    input: "case, site, study, static/receptance --ballast-stiffness",
     min: 1e6,
     max: 1e9,
     text: "1 to 1000 kN/mm",
@@ -162,7 +162,7 @@ pub const TRANSITION: Range = Range {
 /// The wheel-rail friction coefficient.
 pub const FRICTION: Range = Range {
     field: "friction",
-    input: "case",
+    input: "case, hunting --friction",
     min: 0.0,
     max: 1.0,
     text: "0 to 1",
@@ -202,7 +202,7 @@ pub const START_POSITION: Range = Range {
 /// The number of sleepers of the flexible section.
 pub const SLEEPERS: Range = Range {
     field: "sleepers",
-    input: "case, study",
+    input: "case, study, static/receptance --sleepers",
     min: 5.0,
     max: 2000.0,
     text: "5 to 2000",
@@ -212,7 +212,7 @@ pub const SLEEPERS: Range = Range {
 /// Rail elements per sleeper bay.
 pub const ELEMENTS_PER_BAY: Range = Range {
     field: "elements_per_bay",
-    input: "case, study",
+    input: "case, study, static/receptance --elements-per-bay",
     min: 1.0,
     max: 32.0,
     text: "1 to 32",

@@ -147,7 +147,7 @@ pub const SLEEPER_ROLL_INERTIA: Range = Range {
 /// The sleeper spacing.
 pub const SLEEPER_SPACING: Range = Range {
     field: "sleeper.spacing",
-    input: "track",
+    input: "track, check/layouts --spacing",
     min: 0.3,
     max: 1.5,
     text: "0.3 to 1.5 m",

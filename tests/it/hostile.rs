@@ -1054,3 +1054,136 @@ fn a_bad_reference_stops_assess_and_assess_route_before_they_simulate() {
     }
     assert_eq!(std::fs::read_to_string(&a_file).unwrap(), "x");
 }
+
+/// Issue 13, classes 3 and 5, swept again over the flags: each numeric
+/// flag that sets a field with a documented range (`voidtrack::ranges`) is
+/// refused just outside it, and NaN, naming the flag (`static` and
+/// `receptance` took any sleeper count, element count and ballast
+/// stiffness, 1e12 kN/mm or 3 sleepers with a negative monitored zone;
+/// `hunting --friction 5` searched for minutes; `check --spacing 1e9m`
+/// judged a layout a million km long); a negative value of a `contact`
+/// flag reaches its parser (it was "unexpected argument '-1'"); a Slurm
+/// partition that would end its `#SBATCH` line and start a command in the
+/// job script is refused, nothing written.
+#[test]
+fn flags_with_a_documented_range_are_refused_outside_it_naming_the_flag() {
+    use voidtrack::ranges::{BALLAST_STIFFNESS, ELEMENTS_PER_BAY, FRICTION, SLEEPERS, track};
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let csv = d.join("r.csv").display().to_string();
+    let sl = d.join("sl");
+    let mut runs: Vec<(Vec<String>, &str)> = Vec::new();
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let below_above = |r: &voidtrack::ranges::Range, scale: f64| {
+        [r.min * scale * 0.5 - 1.0, r.max * scale * 2.0 + 1.0]
+    };
+    for cmd in [s(&["static"]), s(&["receptance", "--out", &csv])] {
+        for v in below_above(&SLEEPERS, 1.0) {
+            let mut a = cmd.clone();
+            a.extend(s(&[
+                "--sleepers",
+                &format!("{}", v.max(0.0).round() as usize),
+            ]));
+            runs.push((a, "--sleepers"));
+        }
+        for v in [0.0, ELEMENTS_PER_BAY.max * 2.0] {
+            let mut a = cmd.clone();
+            a.extend(s(&["--elements-per-bay", &format!("{}", v as usize)]));
+            runs.push((a, "--elements-per-bay"));
+        }
+        for v in below_above(&BALLAST_STIFFNESS, 1e-6)
+            .map(|k| format!("{k}kN/mm"))
+            .into_iter()
+            .chain(["1e12kN/mm".to_string(), "nan kN/mm".to_string()])
+        {
+            let mut a = cmd.clone();
+            a.push(format!("--ballast-stiffness={v}"));
+            runs.push((a, "--ballast-stiffness"));
+        }
+    }
+    for v in [-0.1, FRICTION.max + 0.5, f64::NAN] {
+        runs.push((
+            s(&[
+                "hunting",
+                "--vehicle",
+                "single-wheelset",
+                &format!("--friction={v}"),
+            ]),
+            "--friction",
+        ));
+    }
+    let spacing = &track::SLEEPER_SPACING;
+    for v in [spacing.min * 0.5, spacing.max * 2.0, 1e9] {
+        runs.push((
+            s(&[
+                "check",
+                "--standard",
+                "network-rail",
+                "--layout",
+                "SSVSS",
+                "--line-speed",
+                "90mph",
+                "--radius",
+                "tangent",
+                "--spacing",
+                &format!("{v}m"),
+            ]),
+            "--spacing",
+        ));
+        runs.push((
+            s(&[
+                "layouts",
+                "--standard",
+                "network-rail",
+                "--line-speed",
+                "90mph",
+                "--radius",
+                "tangent",
+                "--sleepers",
+                "20",
+                "--spacing",
+                &format!("{v}m"),
+                "--out",
+                &csv,
+            ]),
+            "--spacing",
+        ));
+    }
+    for (flag, field) in [("--mu", "mu"), ("--xi", "xi"), ("--poisson", "poisson")] {
+        runs.push((
+            s(&[
+                "contact", "creep", "--a", "6mm", "--b", "4mm", "--load", "100kN", "--mu", "0.3",
+                flag, "-2",
+            ]),
+            field,
+        ));
+    }
+    runs.push((
+        s(&[
+            "contact",
+            "hertz",
+            "--wheel-radius",
+            "0.46m",
+            "--rail-radius",
+            "0.3m",
+            "--load",
+            "100kN",
+            "--poisson",
+            "-2",
+        ]),
+        "poisson",
+    ));
+    for p in ["a'\nrm -rf /\n#", "a;rm -rf /", "short\nlong", "", "a b"] {
+        let mut a = s(&["slurm", "quick", "--tasks", "2", "--out"]);
+        a.push(sl.display().to_string());
+        a.push(format!("--partition={p}"));
+        runs.push((a, "--partition"));
+    }
+    for (args, field) in &runs {
+        let a: Vec<&str> = args.iter().map(String::as_str).collect();
+        let what = format!("{a:?}");
+        refused(&a, field, &what);
+    }
+    assert!(!sl.exists() && !Path::new(&csv).exists());
+    assert_eq!(runs.len(), 34);
+}

@@ -919,3 +919,37 @@ fn an_unquoted_name_that_yaml_reads_as_a_number_is_refused_naming_the_field() {
         }
     }
 }
+
+/// A site's `gap` (of each V of its S/V layout) outside the range its
+/// study has for it was refused by the standard as "void gap must be 0 to
+/// 100 mm", naming neither the site file nor the field: now the file and
+/// `gap`, before anything runs.
+#[test]
+fn a_site_gap_out_of_range_names_the_site_file_and_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for (k, gap) in ["300 mm", "0 mm", "-1 mm", "1e308 mm"]
+        .into_iter()
+        .enumerate()
+    {
+        let f = format!("site{k}.yaml");
+        std::fs::write(
+            d.join(&f),
+            format!("site: g\nline_speed: 125 mph\nradius: tangent\nvehicle: class91\ntrack: ballasted-60e1\nballast_stiffness: 60 kN/mm\nlayout: SSVSS\ngap: {gap}\n"),
+        )
+        .unwrap();
+        let t0 = Instant::now();
+        let (code, out, err) = run_out(d, &["assess", &f, "--out", "o"]);
+        assert_eq!(code, Some(2), "{gap}: {out}{err}");
+        assert!(
+            err.contains(&format!(
+                "{f}: field `gap`: must be > 0 mm and at most 100 mm"
+            )),
+            "{gap}: {err}"
+        );
+        assert!(
+            t0.elapsed() < Duration::from_secs(5) && !d.join("o").exists(),
+            "{gap}"
+        );
+    }
+}

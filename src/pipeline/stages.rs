@@ -546,22 +546,22 @@ pub fn assess_site(
 /// verdict; `None` when some site was judged from finished cases.
 pub fn route_judged_nothing(o: &super::route::RouteOutcome) -> Option<String> {
     let j = &o.json;
-    if j.sites_read > 0 && j.assessed == 0 {
-        let first = j.not_assessed.first().map_or(String::new(), |n| {
-            format!("; the first, {}: {}", n.site, n.reason)
-        });
+    if o.sweep.none_finished() {
         return Some(format!(
-            "no site of the route {} could be assessed: all {} sites have bad readings or inputs{first}; there is nothing to judge (the route table in {} lists each site's reason)",
-            j.route,
-            j.sites_read,
+            "{}; the route table in {} gives each site's failure as its reason, not a verdict to act on",
+            o.sweep
+                .none_finished_message(&format!("the route {}", j.route)),
             o.out.display()
         ));
     }
-    o.sweep.none_finished().then(|| {
+    (j.sites_read > 0 && j.assessed == 0).then(|| {
+        let first = j.not_assessed.first().map_or(String::new(), |n| {
+            format!("; the first, {}: {}", n.site, n.reason)
+        });
         format!(
-            "{}; the route table in {} gives each site's failure as its governing reason, not a verdict to act on",
-            o.sweep
-                .none_finished_message(&format!("the route {}", j.route)),
+            "no site of the route {} could be assessed: all {} sites have bad readings or inputs, or no finished case{first}; there is nothing to judge (the route table in {} lists each site's reason)",
+            j.route,
+            j.sites_read,
             o.out.display()
         )
     })

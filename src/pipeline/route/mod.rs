@@ -727,7 +727,23 @@ pub fn assess_route(
                 let ids: Vec<&str> = sp.plan.cases.iter().map(|c| c.id.as_str()).collect();
                 let ran = ids.iter().filter(|id| !before.contains(**id)).count();
                 let wall: f64 = ids.iter().filter_map(|id| walls.get(*id)).sum();
-                assessed.push((sp.assess(&site, &tables, ran, wall)?, s.position_km));
+                let n_cases = ids.len();
+                let a = sp.assess(&site, &tables, ran, wall)?;
+                // A site none of whose cases finished is not judged: its
+                // failures are no verdict ("repair" would be one).
+                let failed = a.speeds.iter().all(|c| !c.errors.is_empty());
+                match a.speeds.iter().find_map(|c| c.errors.first()) {
+                    Some(first) if failed => {
+                        not_assessed_pos.push(s.position_km);
+                        not_assessed.push(NotAssessed {
+                            site: s.name,
+                            reason: format!(
+                                "none of its {n_cases} cases finished: the first failed with: {first}"
+                            ),
+                        });
+                    }
+                    _ => assessed.push((a, s.position_km)),
+                }
             }
             Err(reason) => {
                 not_assessed_pos.push(s.position_km);

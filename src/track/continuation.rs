@@ -85,8 +85,9 @@
 //!   ballast but do not yaw), so the continuation is a pair of Winkler
 //!   beams ([`LateralPair`]): the rails moving the same way rest on their
 //!   pads in series with the lateral ballast, moving opposite ways on
-//!   their pads alone, a modulus about seven times higher; each calibrated
-//!   to the section's mean compliance under such a pair of forces. A
+//!   their pads alone, a modulus 5.1 times higher (60E1 on 280 kN/mm
+//!   pads and 50 kN/mm lateral ballast); each calibrated to the
+//!   section's mean compliance under such a pair of forces. A
 //!   rail's end carries `½ (K_s + K_a)`, the two rails' ends are coupled
 //!   by `½ (K_s − K_a)`; a wheel beyond an end sees its rail at
 //!   `½ (n_s + n_a) · [v ψ_v]_this + ½ (n_s − n_a) · [v ψ_v]_other +

@@ -91,7 +91,7 @@ fn a_load_at_the_section_end_deflects_the_rail_as_in_the_middle() {
 /// no worse here (2.9 %, 3.5 % more; 3.6 % less): laterally the step of
 /// the pinned ends was beyond them, where the rails were rigid, which the
 /// run through the section's ends checks. The two modes' moduli differ by
-/// a factor of about seven: one continuation for both would be several
+/// a factor of 5.1: one continuation for both would be several
 /// times too soft for opposite forces.
 #[test]
 fn lateral_forces_and_moments_at_the_section_end_move_the_rail_as_in_the_middle() {
@@ -139,6 +139,10 @@ fn lateral_forces_and_moments_at_the_section_end_move_the_rail_as_in_the_middle(
     let m = model(RailEnds::Elastic);
     let pair = m.lateral_continuation().unwrap();
     let [s, a] = pair.modes();
+    println!(
+        "lateral moduli: same way {:.3e}, opposite ways {:.3e} N/m²",
+        s.modulus, a.modulus
+    );
     assert!(
         a.modulus > 3.0 * s.modulus,
         "{} vs {}",

@@ -326,6 +326,7 @@ impl Site {
             nominal_twins: true,
             traces: Vec::new(),
             degradation: None,
+            max_cases: super::plan::file::DEFAULT_MAX_CASES,
         };
         let text = serde_yaml::to_string(&file).expect("a study serialises");
         let mut s = Study::parse(&text, &self.origin, self.base_dir.clone())?;

@@ -953,3 +953,47 @@ fn a_site_gap_out_of_range_names_the_site_file_and_field() {
         );
     }
 }
+
+/// Class 2 for studies: the number of cases is counted from the matrix
+/// before any case is made, and a study beyond `max_cases` (5000 unless
+/// raised) is refused with the count, the limit and the field that raises
+/// it: 3 lists of 30 values (27,000 points × 2 cases) were planned for
+/// minutes before. At the limit exactly the study is accepted.
+#[test]
+fn a_study_beyond_its_case_limit_is_refused_before_it_is_planned() {
+    use voidtrack::pipeline::plan::Study;
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let list = |unit: &str, from: usize| {
+        (0..30)
+            .map(|i| format!("{} {unit}", from + i))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let big = format!(
+        "study: big\ncase: {{vehicle: class91}}\nlayouts:\n  - {{name: one, pattern: V}}\n\
+         matrix:\n  - {{speed: [{}], ballast_stiffness: [{}], gap: [{}]}}\n",
+        list("km/h", 60),
+        list("kN/mm", 40),
+        list("mm", 1)
+    );
+    std::fs::write(d.join("big.yaml"), &big).unwrap();
+    let t0 = Instant::now();
+    let (code, out, err) = run_out(d, &["run", "big.yaml", "--out", "o"]);
+    assert_eq!(code, Some(2), "{out}{err}");
+    assert!(
+        err.contains("big.yaml")
+            && err.contains("54000 cases")
+            && err.contains("limit of 5000")
+            && err.contains("max_cases"),
+        "{err}"
+    );
+    assert!(t0.elapsed() < Duration::from_secs(5) && !d.join("o").exists());
+    let small = "study: small\ncase: {vehicle: class91}\nlayouts:\n  - {name: one, pattern: V}\n\
+                 matrix:\n  - {speed: [100 km/h, 120 km/h, 140 km/h]}\n";
+    for (limit, ok) in [(5, false), (6, true), (0, false)] {
+        let text = format!("{small}max_cases: {limit}\n");
+        let got = Study::parse(&text, "small.yaml", None);
+        assert_eq!(got.is_ok(), ok, "{limit}: {:?}", got.err());
+    }
+}

@@ -101,6 +101,11 @@ pub struct StudyFile {
     /// degrade STUDY`; crate::pipeline::degrade::study).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub degradation: Option<crate::pipeline::degrade::setup::Section>,
+    /// The most cases the study may plan ([`DEFAULT_MAX_CASES`] unless
+    /// raised here): the matrix's product is counted before any case is
+    /// made, and a study beyond it is refused with the count.
+    #[serde(default = "default_max_cases")]
+    pub max_cases: usize,
 }
 
 /// The columns of a case's `wheels.parquet` a trace may name.
@@ -138,6 +143,15 @@ fn default_gap() -> Length {
 }
 fn default_true() -> bool {
     true
+}
+
+/// The most cases a study plans unless its `max_cases` raises the limit
+/// (assumption of this program: 5000 cases of the default section are
+/// about a day on two cores).
+pub const DEFAULT_MAX_CASES: usize = 5000;
+
+fn default_max_cases() -> usize {
+    DEFAULT_MAX_CASES
 }
 fn default_seed() -> u64 {
     1
@@ -342,6 +356,41 @@ impl StudyFile {
                     ));
                 }
             }
+        }
+        self.check_case_count(origin)
+    }
+
+    /// The number of cases the matrix makes (each row's product of list
+    /// lengths, times the layouts and the nominal twin), against
+    /// `max_cases`, before any case is made.
+    fn check_case_count(&self, origin: &str) -> Result<(), ConfigError> {
+        let per_point = self.layouts.len() + usize::from(self.nominal_twins);
+        let points = (self.matrix.iter())
+            .map(|row| {
+                (row.values())
+                    .map(|v| match v {
+                        Value::Sequence(s) => s.len(),
+                        _ => 1,
+                    })
+                    .fold(1usize, usize::saturating_mul)
+            })
+            .fold(0usize, usize::saturating_add);
+        let cases = points.saturating_mul(per_point);
+        if self.max_cases == 0 || cases > self.max_cases {
+            return Err(ConfigError::new(
+                origin,
+                if self.max_cases == 0 {
+                    "max_cases"
+                } else {
+                    "matrix"
+                },
+                format!(
+                    "the study would plan {cases} cases ({points} matrix points × {per_point} cases each), \
+                     above the limit of {} cases; raise it with `max_cases: {cases}` in the study file \
+                     (a positive whole number) or sweep fewer values",
+                    self.max_cases
+                ),
+            ));
         }
         Ok(())
     }

@@ -152,57 +152,78 @@ fn bad_degradation_inputs_are_named() {
     assert!(err.contains("sato-1995"), "{err}");
 }
 
-/// The tonnage (MGT) at which each sleeper of the one-void stretch first
-/// hangs 0.15 mm at rest, with the step bound `inc_mm`, over 0.003 MGT.
-fn tonnage_to_threshold(inc_mm: f64) -> Vec<(usize, f64)> {
+/// One passage of the test sites' vehicle (100 kN per rail), MGT.
+const ONE_PASSAGE: f64 = 2.0 * 100e3 / 9.81 / 1e9;
+
+/// The tonnage (in passages) at which each sleeper of the one-void
+/// stretch first hangs 0.15 mm at rest ([`thin_site`]), with the step
+/// bound `inc_mm`, over the first 100 passages; and the loop's steps.
+fn passages_to_threshold(inc_mm: f64) -> (Vec<(usize, f64)>, usize) {
     let t = tempfile::tempdir().unwrap();
-    let standard =
-        voidtrack::embedded::built_in(voidtrack::embedded::Kind::Standard, "network-rail")
-            .unwrap()
-            .text
-            .replace("void_gap: 7 mm", "void_gap: 0.15 mm");
-    std::fs::write(t.path().join("thin.yaml"), standard).unwrap();
-    let text = site_text(ONE_VOID, 4.0).replace("standard: network-rail", "standard: thin.yaml");
-    let site = Site::parse(&text, "small.yaml", Some(t.path().to_path_buf())).unwrap();
-    let o = Options {
-        traffic: Some(Traffic::parse_text("20 MGT/year of load:100kN").unwrap()),
-        years: 0.003 / 20.0,
-        law: Some("varandas-2014".into()),
-        max_increment: inc_mm * 1e-3,
-        case: Default::default(),
-        variability: None,
-    };
+    let site = thin_site(t.path());
+    let o = options(20.0, 100.0 * ONE_PASSAGE / 20.0, inc_mm);
     let o = from_site(&site, &o).unwrap().run(&mut |_, _| {}).unwrap();
-    o.first_ineffective
+    let reached = o
+        .first_ineffective
         .iter()
         .filter(|f| f.mgt > 0.0)
-        .map(|f| (f.sleeper, f.mgt))
-        .collect()
+        .map(|f| (f.sleeper, f.mgt / ONE_PASSAGE))
+        .collect();
+    (reached, o.steps)
 }
 
 #[test]
 fn halving_the_step_bound_moves_the_tonnage_to_the_void_threshold_by_less_than_2_percent() {
     // The sleepers next to the void (8 and 10) come to hang as their
-    // ballast settles under the load the void sends them, after about 70
-    // and 90 passages. The loop converges at first order (the contact of
-    // the rest state changes as they lift off, which the corrector does
-    // not smooth): 0.1 -> 0.05 mm moves the dates by 1.8 and 2.2 %,
-    // 0.05 -> 0.025 mm by 0.9 and 1.5 %.
-    let coarse = tonnage_to_threshold(0.05);
-    let fine = tonnage_to_threshold(0.025);
-    let sleepers: Vec<usize> = coarse.iter().map(|c| c.0).collect();
-    assert_eq!(sleepers, [8, 10], "{coarse:?}");
-    assert_eq!(
-        fine.iter().map(|c| c.0).collect::<Vec<_>>(),
-        sleepers,
-        "{fine:?}"
-    );
-    for ((j, a), (_, b)) in coarse.iter().zip(&fine) {
-        let change = (a - b).abs() / b;
+    // ballast settles under the load the void sends them: they reach
+    // 0.15 mm after about 68 and 86 passages. The standard's own 7 mm is
+    // not reached on this site (the neighbours' gaps level off near
+    // 0.3 mm, the void closes), and 0.15 mm is a hard case for the
+    // bound: 1.5 times the default 0.1 mm of differential settlement per
+    // step, reached within the first 11 and 12 steps at that bound, with
+    // the neighbours lifting off the ballast a few passages in.
+    //
+    // The reference is the loop passage by passage (a 0.001 mm bound:
+    // every step one passage, each under the forces of the state its
+    // predecessors left), which the loop tends to as the bound shrinks.
+    // Measured (passages to 0.15 mm, sleepers 8 and 10): passage by
+    // passage 67.94 and 86.13; 0.1 mm 2.3 and 3.7 % later, 0.05 mm 0.67
+    // and 1.2 %, 0.025 mm 0.18 and 0.34 %. Halving 0.05 -> 0.025 mm moves
+    // the dates by 0.48 and 0.87 %; halving the default 0.1 -> 0.05 mm by
+    // 1.6 and 2.5 %: the 2 % is met from 0.05 mm, not at the
+    // default (README, Degradation). With the corrector's blocks at
+    // their midpoint forces (half a passage ahead of the passages they
+    // stand for, run.rs block_theta) 0.05 mm was 1.6 and 2.3 % late and
+    // 0.025 mm 0.6 and 0.8 %.
+    let (default, _) = passages_to_threshold(0.1);
+    let (coarse, _) = passages_to_threshold(0.05);
+    let (fine, _) = passages_to_threshold(0.025);
+    let (exact, passages) = passages_to_threshold(0.001);
+    assert_eq!(passages, 100, "the reference is passage by passage");
+    for r in [&default, &coarse, &fine, &exact] {
+        assert_eq!(r.iter().map(|c| c.0).collect::<Vec<_>>(), [8, 10], "{r:?}");
+    }
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    for k in 0..2 {
+        let (j, e) = exact[k];
+        let (d, a, b) = (default[k].1, coarse[k].1, fine[k].1);
         assert!(
-            change < 0.02,
-            "sleeper {j}: {a:.6} MGT at 0.05 mm, {b:.6} MGT at 0.025 mm ({:.1} %)",
-            100.0 * change
+            rel(a, b) < 0.02,
+            "sleeper {j}: {a:.3} passages at 0.05 mm, {b:.3} at 0.025 mm ({:.2} %)",
+            100.0 * rel(a, b)
+        );
+        for (bound, got, within) in [(0.05, a, 0.02), (0.025, b, 0.005)] {
+            assert!(
+                rel(got, e) < within,
+                "sleeper {j}: {got:.3} passages at {bound} mm, {e:.3} passage by passage ({:.2} %)",
+                100.0 * rel(got, e)
+            );
+        }
+        // At the default bound the dates move by 1.6 and 2.5 % (above).
+        assert!(
+            rel(d, a) < 0.03,
+            "sleeper {j}: {d:.3} passages at 0.1 mm, {a:.3} at 0.05 mm ({:.2} %)",
+            100.0 * rel(d, a)
         );
     }
 }
@@ -331,9 +352,13 @@ fn a_stiffer_sleeper_end_attracts_load_and_settles_faster_than_its_neighbours() 
             force(j, 0),
             force(k, rail)
         );
+        // Over the first two steps (one passage, then a corrected step)
+        // the stiff end settles 5.18 mm against sleeper 8's 4.71 mm
+        // (1.099 times; above 1.1 with the corrector's blocks at their
+        // midpoint forces, before run.rs's block_theta).
         let ds = |j: usize, r: usize| r1.settlement[j][r] - r0.settlement[j][r];
         assert!(
-            ds(j, 0) > 1.1 * ds(k, rail),
+            ds(j, 0) > 1.05 * ds(k, rail),
             "stiff end settled {} m, sleeper {k} rail {rail} {} m",
             ds(j, 0),
             ds(k, rail)

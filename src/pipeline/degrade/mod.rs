@@ -34,8 +34,12 @@
 //! increment from the history at the step's start); the passage at the
 //! predicted state gives the forces at its end; the corrector takes the
 //! step again from its start with each axle's force linear in tonnage
-//! between the two, in four blocks at their midpoint forces (each block on
-//! the history the blocks before it left), and its state is the step's.
+//! between the two, in four blocks (each block on the history the blocks
+//! before it left), and its state is the step's. A block's forces are
+//! those at the mean start of its passages, half a passage before its
+//! midpoint: each passage runs under the forces of the state its
+//! predecessors left, so that the loop tends to the passage-by-passage
+//! loop as the bound shrinks (`run.rs`, `block_theta`).
 //! The passage at the predicted end is the next step's start, so a step
 //! still costs one passage per vehicle; the forces recorded with a state
 //! are those of the predicted state (they differ by the corrector's change
@@ -44,6 +48,26 @@
 //! applied as it is: that passage's forces are those of its one cycle. The
 //! tonnage at the void threshold is interpolated over the corrector's
 //! inner block states as well as the step states.
+//!
+//! Convergence, on the test site of `tests/it/degrade.rs` (one 4 mm void,
+//! 100 kN per rail, the tonnage at which the void's neighbours first hang
+//! 0.15 mm, against the loop passage by passage: 67.94 and 86.13
+//! passages): 2.3 and 3.7 % late at the 0.1 mm bound, 0.67 and 1.2 % at
+//! 0.05 mm, 0.18 and 0.34 % at 0.025 mm; halving 0.1 -> 0.05 mm moves
+//! the dates by 1.6 and 2.5 %, 0.05 -> 0.025 mm by 0.48 and 0.87 %. What
+//! is left at the default bound is the predictor's: it holds the forces
+//! at the step's start, so the passage at the predicted end, which is
+//! both the corrector's end and the next step's start, is first order
+//! (after a six-passage step the force of sleeper 7 read 50 N, a tenth of
+//! its change over the step, above the passage-by-passage loop's). A
+//! predictor carrying the forces along their trend over the step before,
+//! linear in the differential settlement, gave 0.39 and 0.65 % at
+//! 0.1 mm and 0.34 and 0.58 % for the halving, but on the example site
+//! it fed an oscillation of the forces between steps (130 steps for the
+//! first MGT instead of 45, a spurious 0.76 mm gap at the stretch's
+//! first sleeper) and, held where a force jumps by more than 2 %, it
+//! took 126 steps and 76 s of CPU over 10 years (over the 60 s target):
+//! not kept.
 //!
 //! The loop stops at the horizon. The dates ([`Outcome`]), each by linear
 //! interpolation in tonnage between the two step states that bracket it:

@@ -78,25 +78,12 @@ pub(super) fn run_loop(
             });
         }
         let streams: Vec<&Stream> = d.runners.iter().map(|r| &r.0).collect();
-        let step = step_length(
-            &d.law,
-            &st,
-            &peaks,
-            &streams,
-            d.traffic.mgt_per_year(),
-            remaining,
-            d.max_increment,
-        );
+        let pred = Predictor::new(&d.law, &st, &peaks, &streams, d.traffic.mgt_per_year());
+        let step = step_length(&pred, remaining, d.max_increment);
         let per = passages_in(&streams, d.traffic.mgt_per_year(), step);
         if step > one_passage(&streams) * (1.0 + 1e-9) {
-            pending = Some(Pending {
-                base: st.clone(),
-                start: peaks.iter().map(|&p| p.clone()).collect(),
-                per: per.clone(),
-                mgt,
-                step,
-                one: one_passage(&streams),
-            });
+            let start = peaks.iter().map(|&p| p.clone()).collect();
+            pending = Some(Pending::new(&st, start, &pred, mgt, step));
         }
         apply(&d.law, &mut st, &peaks, &per);
         mgt += step;
@@ -126,8 +113,56 @@ struct Pending {
     mgt: f64,
     /// Its tonnage, MGT.
     step: f64,
-    /// One passage of the lightest vehicle, MGT.
-    one: f64,
+    /// The block edges, fractions of the step ([`block_edges`]).
+    edges: Vec<f64>,
+    /// Per block and vehicle, where the block's forces lie between the
+    /// forces at the step's start (0) and at its end (1) ([`block_theta`]).
+    weights: Vec<Vec<f64>>,
+}
+
+impl Pending {
+    /// The step of `step` MGT from `st` with the forces `start`; each
+    /// block's forces at [`block_theta`] between those at the step's start
+    /// (0) and at its end (1).
+    fn new(st: &State, start: Vec<Peaks>, pred: &Predictor, mgt: f64, step: f64) -> Pending {
+        let one = one_passage(pred.streams);
+        let per = passages_in(pred.streams, pred.mgt_per_year, step);
+        let edges = block_edges(step, one);
+        let weights = edges
+            .windows(2)
+            .map(|w| per.iter().map(|&n| block_theta(w[0], w[1], n)).collect())
+            .collect();
+        Pending {
+            base: st.clone(),
+            start,
+            per,
+            mgt,
+            step,
+            edges,
+            weights,
+        }
+    }
+}
+
+/// The block edges of a step of `step` MGT as fractions of it: [`BLOCKS`]
+/// equal blocks, of whole passages of the lightest vehicle (`one` MGT)
+/// while the step is short (see [`step_length`]).
+fn block_edges(step: f64, one: f64) -> Vec<f64> {
+    let units = step / one;
+    let mut edges: Vec<f64> = (0..=BLOCKS)
+        .map(|m| {
+            let f = m as f64 / BLOCKS as f64;
+            if m == BLOCKS {
+                1.0
+            } else if units < WHOLE_BELOW {
+                (f * units).round() / units
+            } else {
+                f
+            }
+        })
+        .collect();
+    edges.dedup();
+    edges
 }
 
 /// Adds the settlement and the cycles of `per` passages of each vehicle
@@ -144,12 +179,13 @@ fn apply(law: &Law, st: &mut State, peaks: &[&Peaks], per: &[f64]) {
     }
 }
 
-/// The corrector: the step again from its start, with each axle's force
-/// linear in tonnage from the passage at the start to the passage at the
-/// predicted end, in [`BLOCKS`] blocks at their midpoint forces (the
-/// history of each block is that of the blocks before it). Returns the
-/// state at the end and the rest gaps over the stretch (`range`: first
-/// sleeper, length) at the inner block ends, with their tonnage.
+/// The corrector: the step again from its start `p`, with each axle's
+/// force linear in tonnage from the passage at the start to `end`, the
+/// passage at the predicted end, in [`BLOCKS`] blocks at the forces of
+/// [`block_theta`] (the history of each block is that of the blocks
+/// before it). Returns the state at the end and the rest gaps over the
+/// stretch (`range`: first sleeper, length) at the inner block ends,
+/// with their tonnage.
 fn correct(
     law: &Law,
     (beam, factors): (&Beam, &[[f64; 2]]),
@@ -158,31 +194,16 @@ fn correct(
     (off, len): (usize, usize),
 ) -> (State, Inner) {
     let mut st = p.base;
-    // The block edges as fractions of the step: whole passages of the
-    // lightest vehicle while the step is short (see step_length).
-    let units = p.step / p.one;
-    let mut edges: Vec<f64> = (0..=BLOCKS)
-        .map(|m| {
-            let f = m as f64 / BLOCKS as f64;
-            if m == BLOCKS {
-                1.0
-            } else if units < WHOLE_BELOW {
-                (f * units).round() / units
-            } else {
-                f
-            }
-        })
-        .collect();
-    edges.dedup();
+    let edges = &p.edges;
     let mut inner = Vec::with_capacity(BLOCKS - 1);
     for (m, w) in edges.windows(2).enumerate() {
-        let theta = 0.5 * (w[0] + w[1]);
         let per: Vec<f64> = p.per.iter().map(|n| n * (w[1] - w[0])).collect();
         let mid: Vec<Peaks> = p
             .start
             .iter()
             .zip(end)
-            .map(|(a, b)| {
+            .zip(&p.weights[m])
+            .map(|((a, b), &theta)| {
                 a.iter()
                     .zip(b.iter())
                     .map(|(a, b)| {
@@ -205,6 +226,32 @@ fn correct(
         }
     }
     (st, inner)
+}
+
+/// Where in the step (a fraction of it) the corrector takes the forces of
+/// a block `[w0, w1]` for a vehicle with `n` passages over the step: at
+/// the mean start of the block's passages. Each passage runs over the
+/// state its predecessors left (its forces are those at its start), so
+/// the `m` passages of a block from passage `a` carry, with the forces
+/// linear along the step, the force at passage `a + (m − 1)/2`: half a
+/// passage before the block's midpoint, `θ = (w0 + w1)/2 − 1/(2n)`
+/// (kept within `[w0, (w0 + w1)/2]`). A block of one passage takes the
+/// forces at its start, as the step of one passage does, so that the
+/// loop tends to the passage-by-passage loop as the bound shrinks. At
+/// the midpoint the blocks' forces ran half a passage ahead of the
+/// passages they stand for, which matters over the short steps of young
+/// ballast: on the test site of `tests/it/degrade.rs` the tonnage to a
+/// 0.15 mm gap then tended to the passage-by-passage loop's at first
+/// order (3.4 and 4.7 % late at the 0.1 mm bound, 1.6 and 2.3 % at
+/// 0.05 mm, 0.27 and 0.37 % at 0.0125 mm); at the passages' mean start
+/// it is 2.3 and 3.7, 0.67 and 1.2, 0.03 and 0.08 % late.
+fn block_theta(w0: f64, w1: f64, n: f64) -> f64 {
+    let mid = 0.5 * (w0 + w1);
+    if n > 0.0 {
+        (mid - 0.5 / n).clamp(w0, mid)
+    } else {
+        mid
+    }
 }
 
 /// The tonnage of one passage of the lightest vehicle of the mix, MGT.
@@ -358,41 +405,65 @@ fn differential(inc: &[[f64; 2]]) -> f64 {
     all.iter().map(|v| (v - m).abs()).fold(0.0, f64::max)
 }
 
-/// The step, MGT: the whole `remaining` when its differential increment
-/// stays within `bound` (m), else the tonnage that brings it to `bound`
-/// ([`largest_within`]; the increment grows with the tonnage). The laws
-/// are prepared once for the step's histories and forces.
-fn step_length(
-    law: &Law,
-    st: &State,
-    p: &[&Peaks],
-    streams: &[&Stream],
+/// The predictor over one step: each end's law prepared once for the
+/// step's histories and forces (`prep[i][r][v]` for end `(i, r)` and
+/// vehicle `v`, `None` at unmonitored sleepers), the increments for any
+/// tonnage with the forces at the step's start held.
+struct Predictor<'a> {
+    law: &'a Law,
+    prep: Vec<Option<[Vec<Prepared>; 2]>>,
+    monitored: Vec<bool>,
+    streams: &'a [&'a Stream],
     mgt_per_year: f64,
-    remaining: f64,
-    bound: f64,
-) -> f64 {
-    let monitored: Vec<bool> = (0..st.s.len())
-        .map(|i| p[0][i][0].len() + p[0][i][1].len() > 0)
-        .collect();
-    let prep: Vec<Option<[Vec<Prepared>; 2]>> = (0..st.s.len())
-        .map(|i| {
-            monitored[i].then(|| {
-                [0, 1].map(|r| {
-                    p.iter()
-                        .map(|q| law.prepare(&st.h[i][r], &q[i][r]))
-                        .collect()
+}
+
+impl<'a> Predictor<'a> {
+    fn new(
+        law: &'a Law,
+        st: &State,
+        p: &[&Peaks],
+        streams: &'a [&'a Stream],
+        mgt_per_year: f64,
+    ) -> Predictor<'a> {
+        let monitored: Vec<bool> = (0..st.s.len())
+            .map(|i| p[0][i][0].len() + p[0][i][1].len() > 0)
+            .collect();
+        let prep = (0..st.s.len())
+            .map(|i| {
+                monitored[i].then(|| {
+                    [0, 1].map(|r| {
+                        p.iter()
+                            .map(|q| law.prepare(&st.h[i][r], &q[i][r]))
+                            .collect()
+                    })
                 })
             })
-        })
-        .collect();
-    let d = |mgt: f64| {
-        differential(&increments_prepared(
+            .collect();
+        Predictor {
             law,
-            &prep,
-            &monitored,
-            &passages_in(streams, mgt_per_year, mgt),
-        ))
-    };
+            prep,
+            monitored,
+            streams,
+            mgt_per_year,
+        }
+    }
+
+    /// The increments, m, over `mgt` MGT of the mix.
+    fn increments(&self, mgt: f64) -> Vec<[f64; 2]> {
+        increments_prepared(
+            self.law,
+            &self.prep,
+            &self.monitored,
+            &passages_in(self.streams, self.mgt_per_year, mgt),
+        )
+    }
+}
+
+/// The step, MGT: the whole `remaining` when its differential increment
+/// stays within `bound` (m), else the tonnage that brings it to `bound`
+/// ([`largest_within`]; the increment grows with the tonnage).
+fn step_length(pred: &Predictor, remaining: f64, bound: f64) -> f64 {
+    let d = |mgt: f64| differential(&pred.increments(mgt));
     let whole = d(remaining);
     if whole <= bound {
         return remaining;
@@ -403,7 +474,7 @@ fn step_length(
     // passage on young ballast (where the n-th cycle settles as n^-0.82
     // under the Varandas law) would shift every later cycle's count by a
     // different fraction for each bound.
-    let one = one_passage(streams);
+    let one = one_passage(pred.streams);
     let step = if lo < WHOLE_BELOW * one {
         (lo / one).floor().max(1.0) * one
     } else {

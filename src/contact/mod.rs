@@ -101,7 +101,7 @@ pub use profile::{Profile, ProfileCurve, ProfileError, ProfileKind, rail60e1, s1
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ContactError {
     /// A parameter outside its allowed range; the message says what is allowed.
-    #[error("{name} = {value}: {allowed}")]
+    #[error("{name} = {}: {allowed}", crate::ranges::shown(*.value, ""))]
     Parameter {
         /// The parameter's name.
         name: &'static str,
@@ -123,7 +123,8 @@ pub enum ContactError {
     },
     /// A query outside the precomputed table.
     #[error(
-        "{what} = {value} is outside the contact table ({min} to {max}); build the table over a wider range"
+        "{what} = {} is outside the contact table ({min} to {max}); build the table over a wider range",
+        crate::ranges::shown(*.value, "")
     )]
     OutOfTable {
         /// Which coordinate.

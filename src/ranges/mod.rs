@@ -280,6 +280,7 @@ pub const ALL: &[Range] = &[
     LINE_SPEED,
     HUNTING_SPEED,
     WORK,
+    CASES,
     FREQUENCY,
     RECEPTANCE_WORK,
 ];
@@ -296,6 +297,21 @@ pub const WORK: Range = Range {
     text: "1 to 1e13 DOF-steps (default 1e10)",
     why: "a case beyond the default is refused with its estimate before it starts; raise the limit for a deliberate long run",
 };
+
+/// The most cases a study may plan (`max_cases`): counted from its matrix
+/// before any case is made. 5000 cases of the default section are about a
+/// day on two cores (assumption of this program).
+pub const CASES: Range = Range {
+    field: "max_cases",
+    input: "study",
+    min: 1.0,
+    max: 1e7,
+    text: "1 to 10 000 000 cases (default 5000)",
+    why: "counted from the matrix (points × layouts and nominal twin) before any case is made; a study beyond it is refused with its count",
+};
+
+/// The default of [`CASES`].
+pub const DEFAULT_MAX_CASES: usize = 5000;
 
 /// A frequency of the receptance sweep.
 pub const FREQUENCY: Range = Range {
@@ -364,6 +380,7 @@ mod tests {
             assert!(!r.text.is_empty() && !r.why.is_empty(), "{r:?}");
         }
         assert!(WORK.contains(DEFAULT_MAX_WORK));
+        assert!(CASES.contains(DEFAULT_MAX_CASES as f64));
         assert!(RECEPTANCE_WORK.contains(DEFAULT_RECEPTANCE_WORK));
     }
 

@@ -997,3 +997,23 @@ fn a_study_beyond_its_case_limit_is_refused_before_it_is_planned() {
         assert_eq!(got.is_ok(), ok, "{limit}: {:?}", got.err());
     }
 }
+
+/// Class 5: a contact parameter far out of range is quoted short (`1e300`,
+/// not its 301 digits).
+#[test]
+fn a_huge_contact_parameter_is_quoted_short() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = [
+        "contact", "creep", "--a", "6mm", "--b", "4mm", "--load", "100kN", "--mu", "0.3",
+    ];
+    for (flag, value) in [
+        ("--eta", "1e300"),
+        ("--xi", "-1e300"),
+        ("--poisson", "1e300"),
+    ] {
+        let args: Vec<&str> = base.iter().copied().chain([flag, value]).collect();
+        let (code, out, err) = run_out(dir.path(), &args);
+        assert_eq!(code, Some(2), "{flag}: {out}{err}");
+        assert!(err.contains(value) && err.len() < 200, "{flag}: {err}");
+    }
+}

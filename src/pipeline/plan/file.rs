@@ -145,10 +145,7 @@ fn default_true() -> bool {
     true
 }
 
-/// The most cases a study plans unless its `max_cases` raises the limit
-/// (assumption of this program: 5000 cases of the default section are
-/// about a day on two cores).
-pub const DEFAULT_MAX_CASES: usize = 5000;
+pub use crate::ranges::DEFAULT_MAX_CASES;
 
 fn default_max_cases() -> usize {
     DEFAULT_MAX_CASES
@@ -387,7 +384,7 @@ impl StudyFile {
                 format!(
                     "the study would plan {cases} cases ({points} matrix points × {per_point} cases each), \
                      above the limit of {} cases; raise it with `max_cases: {cases}` in the study file \
-                     (a positive whole number) or sweep fewer values",
+                     or sweep fewer values",
                     self.max_cases
                 ),
             ));

@@ -160,6 +160,7 @@ pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
         if shard.is_some() {
             anyhow::bail!("--shard applies to a site's variability samples, not to a study");
         }
+        voidtrack::pipeline::stages::check_study_names(&study)?;
         let outcomes = run_study(&study, &flags, &out, !a.json)?;
         if a.json {
             let v = serde_json::json!({"study": study.file.study, "degradations": outcomes});
@@ -168,6 +169,7 @@ pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
         return Ok(Verdict::Pass);
     }
     let site = Site::resolve(&a.site)?;
+    voidtrack::pipeline::stages::check_site_fields(&site)?;
     let options = Options::merge(
         site.file.degradation.as_ref(),
         &site.origin,

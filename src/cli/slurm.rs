@@ -39,8 +39,9 @@ fn absolute(p: &Path) -> anyhow::Result<PathBuf> {
 
 /// Runs `voidtrack slurm`.
 pub fn run(a: SlurmArgs) -> anyhow::Result<Verdict> {
-    if a.tasks == 0 {
-        bail!("--tasks must be >= 1 (the number of array tasks)");
+    let tasks = voidtrack::ranges::TASKS;
+    if !tasks.contains(a.tasks as f64) {
+        bail!("--tasks {}", tasks.message(&a.tasks.to_string()));
     }
     if a.cpus_per_task == 0 {
         bail!("--cpus-per-task must be >= 1");

@@ -281,6 +281,7 @@ pub const ALL: &[Range] = &[
     HUNTING_SPEED,
     WORK,
     CASES,
+    TASKS,
     FREQUENCY,
     RECEPTANCE_WORK,
 ];
@@ -312,6 +313,18 @@ pub const CASES: Range = Range {
 
 /// The default of [`CASES`].
 pub const DEFAULT_MAX_CASES: usize = 5000;
+
+/// Slurm array tasks of `voidtrack slurm --tasks`: Slurm's `MaxArraySize`
+/// may not exceed 4 000 001 (array indices 0 to 4 000 000; its default is
+/// 1001).
+pub const TASKS: Range = Range {
+    field: "--tasks",
+    input: "slurm",
+    min: 1.0,
+    max: 4_000_001.0,
+    text: "1 to 4 000 001 array tasks",
+    why: "Slurm's largest MaxArraySize; more tasks than cases leave some without a case (a note says how many)",
+};
 
 /// A frequency of the receptance sweep.
 pub const FREQUENCY: Range = Range {

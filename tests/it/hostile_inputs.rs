@@ -882,6 +882,16 @@ fn an_unquoted_name_that_yaml_reads_as_a_number_is_refused_naming_the_field() {
     )
     .unwrap();
     runs.push(("site.yaml".into(), vec!["assess"], "case.rail_profile"));
+    runs.push((
+        "site.yaml".into(),
+        vec!["degrade", "--out", "res"],
+        "case.rail_profile",
+    ));
+    runs.push((
+        "s0.yaml".into(),
+        vec!["degrade", "--out", "res"],
+        "case.rail_profile",
+    ));
     std::fs::write(d.join("sites.csv"), "site,title,position_km\nsa,a,1.0\n").unwrap();
     std::fs::write(
         d.join("readings.csv"),
@@ -904,6 +914,17 @@ fn an_unquoted_name_that_yaml_reads_as_a_number_is_refused_naming_the_field() {
         runs.push((f.clone(), vec!["assess-route", "--out", "ro"], field));
         runs.push((f, vec!["slurm", "--tasks", "2", "--out", "sl"], field));
     }
+    // A route's sites_dir site file.
+    std::fs::create_dir(d.join("sd")).unwrap();
+    std::fs::copy(d.join("site.yaml"), d.join("sd/n.yaml")).unwrap();
+    std::fs::write(d.join("route-dir.yaml"), "route: n\nsites_dir: sd\n").unwrap();
+    let (code, out, err) = run_out(d, &["assess-route", "route-dir.yaml", "--out", "ro"]);
+    assert_eq!(code, Some(2), "{out}{err}");
+    assert!(
+        err.contains("n.yaml") && err.contains("field `case.rail_profile`"),
+        "{err}"
+    );
+    assert!(!d.join("ro").exists());
     for (file, args, field) in &runs {
         let mut a = vec![args[0], file.as_str()];
         a.extend(&args[1..]);

@@ -81,6 +81,10 @@ fn the_scripts_run_each_shard_then_reduce_and_report() {
     for (args, msg) in [
         (&["slurm", "quick", "--tasks", "0"][..], "--tasks"),
         (
+            &["slurm", "quick", "--tasks", "1000000000"][..],
+            "1 to 4 000 001",
+        ),
+        (
             &["slurm", "quick", "--tasks", "2", "--time", "1:00"][..],
             "HH:MM:SS",
         ),

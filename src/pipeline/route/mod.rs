@@ -434,9 +434,17 @@ const PROFILES: [(&str, crate::contact::ProfileKind); 2] = [
 ];
 
 /// The files a site file of `sites_dir` names, resolved relative to it
-/// and read before anything runs (as [`check_row_references`]).
+/// and read before anything runs (as [`check_row_references`]), and the
+/// name fields of its `case:` as written
+/// ([`crate::config::check_names_as_written`]).
 fn check_site_references(site: &Site) -> Result<(), PipelineError> {
     let f = &site.file;
+    crate::config::check_names_as_written(
+        &f.case,
+        &crate::config::CASE_NAME_FIELDS,
+        &site.origin,
+        "case",
+    )?;
     for (key, arg) in REFERENCES
         .iter()
         .zip([&f.standard, &f.limits, &f.track, &f.vehicle])

@@ -169,7 +169,14 @@ pub fn run(a: DegradeArgs) -> anyhow::Result<Verdict> {
         return Ok(Verdict::Pass);
     }
     let site = Site::resolve(&a.site)?;
-    voidtrack::pipeline::stages::check_site_fields(&site)?;
+    // The name fields of its `case:` as written (a degradation site may be
+    // sound: its gap is not an assessment's).
+    voidtrack::config::check_names_as_written(
+        &site.file.case,
+        &voidtrack::config::CASE_NAME_FIELDS,
+        &site.origin,
+        "case",
+    )?;
     let options = Options::merge(
         site.file.degradation.as_ref(),
         &site.origin,

@@ -573,7 +573,7 @@ pub fn route_judged_nothing(o: &super::route::RouteOutcome) -> Option<String> {
 /// an S/V layout) in the range the study it becomes has for it (above 0,
 /// at most 100 mm): a 300 mm gap was refused by the standard as "void gap
 /// must be 0 to 100 mm", naming neither the file nor the field.
-pub fn check_site_fields(site: &Site) -> Result<(), PipelineError> {
+fn check_site_fields(site: &Site) -> Result<(), PipelineError> {
     crate::config::check_names_as_written(
         &site.file.case,
         &crate::config::CASE_NAME_FIELDS,

@@ -136,18 +136,31 @@ pub fn write(
         write_bytes_atomic(&p, svg.as_bytes())?;
         files.push(p);
     }
-    let md = doc::markdown(&draft.blocks);
-    write_bytes_atomic(&out.join("report.md"), md.as_bytes())?;
-    files.push(out.join("report.md"));
-    let html = doc::html(&input.title, &draft.blocks);
-    write_bytes_atomic(&out.join("index.html"), html.as_bytes())?;
-    files.push(out.join("index.html"));
+    write_documents(out, &input.title, &draft, &mut files)?;
     Ok(ReportSummary {
         files,
         statuses,
         limit_failures,
         figures: draft.figures.len(),
     })
+}
+
+/// Writes `report.md` and `index.html` of `draft` into `out`.
+fn write_documents(
+    out: &Path,
+    title: &str,
+    draft: &Draft,
+    files: &mut Vec<PathBuf>,
+) -> Result<(), ReportError> {
+    for (name, text) in [
+        ("report.md", doc::markdown(&draft.blocks)),
+        ("index.html", doc::html(title, &draft.blocks)),
+    ] {
+        let p = out.join(name);
+        write_bytes_atomic(&p, text.as_bytes())?;
+        files.push(p);
+    }
+    Ok(())
 }
 
 /// The report of a study none of whose cases finished: the opening (the
@@ -167,12 +180,7 @@ fn write_no_result(
     ]));
     let mut files = Vec::new();
     write_table(out, "cases", tables.cases.clone(), &mut files)?;
-    let md = doc::markdown(&draft.blocks);
-    write_bytes_atomic(&out.join("report.md"), md.as_bytes())?;
-    files.push(out.join("report.md"));
-    let html = doc::html(&input.title, &draft.blocks);
-    write_bytes_atomic(&out.join("index.html"), html.as_bytes())?;
-    files.push(out.join("index.html"));
+    write_documents(out, &input.title, &draft, &mut files)?;
     Ok(ReportSummary {
         files,
         statuses,

@@ -643,6 +643,21 @@ fn scaled<const N: usize>(m: &[[f64; N]; N], q: f64) -> [[f64; N]; N] {
     m.map(|row| row.map(|v| q * v))
 }
 
+/// The elements of the half bay between an end node and the last sleeper
+/// (`spacing / 2` of rail from the end, elements of length `le`, at most
+/// `n_el`): each one's index counted from the end and the length of it the
+/// half bay covers (outward distance `[e le, e le + span]`).
+pub(super) fn half_bay_spans(
+    le: f64,
+    spacing: f64,
+    n_el: usize,
+) -> impl Iterator<Item = (usize, f64)> {
+    let half = 0.5 * spacing;
+    (0..n_el)
+        .take_while(move |&e| (e as f64) * le < half - 1e-9 * le)
+        .map(move |e| (e, ((e + 1) as f64 * le).min(half) - e as f64 * le))
+}
+
 /// The block of two rails `[L, R]` coupled through their symmetric (`s`)
 /// and antisymmetric (`a`) modes: `½ (s + a)` on each rail, `½ (s − a)`
 /// between them. `M = 2N`.
@@ -686,14 +701,9 @@ fn half_bays(
         (0.930_568_155_797_026_3, 0.173_927_422_568_726_93),
     ];
     let le = beam.length;
-    let half = 0.5 * modes[0].spacing;
     let n_el = rail_dofs.len() - 1;
     let preload = modes[0].modulus * modes[0].self_weight_deflection;
-    let mut e = 0;
-    while (e as f64) * le < half - 1e-9 * le && e < n_el {
-        // The covered part of the e-th element from the end: outward
-        // distance [e le, e le + span].
-        let span = ((e + 1) as f64 * le).min(half) - e as f64 * le;
+    for (e, span) in half_bay_spans(le, modes[0].spacing, n_el) {
         for at_start in [true, false] {
             let el = if at_start { e } else { n_el - 1 - e };
             let mut nn = [[0.0; 4]; 4];
@@ -728,7 +738,6 @@ fn half_bays(
             cm.add_block(&dofs, &block(&|w| w.damping));
             mm.add_block(&dofs, &block(&|w| w.mass - rail_mass));
         }
-        e += 1;
     }
 }
 

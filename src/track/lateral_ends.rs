@@ -5,7 +5,7 @@
 //! ([`LateralPair`]), and each rail's roll as a torsion bar on its pads
 //! ([`Torsion`]).
 
-use super::continuation::{EndPoint, Plane, Winkler};
+use super::continuation::{EndPoint, Plane, Winkler, half_bay_spans};
 use super::model::{RailDof, TrackModel};
 use crate::frame::Rail;
 use crate::sparse::Triplets;
@@ -247,10 +247,7 @@ pub(super) fn add_roll_ends(
             cm.add_block(&d, &[[t.damping * t.mode_integral()]]);
         }
     }
-    let half = 0.5 * spacing;
-    let mut e = 0;
-    while (e as f64) * le < half - 1e-9 * le && e < last {
-        let span = ((e + 1) as f64 * le).min(half) - e as f64 * le;
+    for (e, span) in half_bay_spans(le, spacing, last) {
         let mut nn = [[0.0; 2]; 2];
         for g in G {
             // Outward distance from the end node, as a fraction of the element.
@@ -272,7 +269,6 @@ pub(super) fn add_roll_ends(
                 cm.add_block(&dofs, &nn.map(|row| row.map(|v| t.damping * v)));
             }
         }
-        e += 1;
     }
 }
 

@@ -611,31 +611,31 @@ impl<'a> FullMethod<'a> {
                             (far, cross)
                         }
                     };
-                    let mut lateral;
-                    (lateral, cross) =
-                        beyond(m.lateral_end_point(rail, s), m.far_lateral_compliance());
-                    let far_roll = m.far_roll_compliance().map(|c| [c, 0.0]);
-                    let (mut roll, _) = beyond(m.roll_end_point(rail, s), far_roll);
-                    // The wheel's own lateral and roll compliances ride on
-                    // the continuation's oscillators (as the vertical one).
-                    lateral_support = self.lateral_support.map(|[ls, rs]| {
-                        let u = &self.under_lateral[c];
-                        let cond = [
-                            ls.condense(lateral.compliance, &u[0], k),
-                            rs.condense(roll.compliance, &u[1], k),
-                        ];
-                        lateral.compliance = cond[0].compliance;
-                        roll.compliance = cond[1].compliance;
-                        cond
-                    });
-                    let off = |chs: &mut Vec<Channel>, vertical: Channel| {
+                    // Only off the section (the section's channels carry
+                    // their own compliances): the wheel's own lateral and
+                    // roll compliances ride on the continuation's
+                    // oscillators (as the vertical one).
+                    let mut off = |chs: &mut Vec<Channel>, vertical: Channel| {
+                        let (mut lateral, lateral_cross) =
+                            beyond(m.lateral_end_point(rail, s), m.far_lateral_compliance());
+                        let far_roll = m.far_roll_compliance().map(|c| [c, 0.0]);
+                        let (mut roll, _) = beyond(m.roll_end_point(rail, s), far_roll);
+                        cross = lateral_cross;
+                        lateral_support = self.lateral_support.map(|[ls, rs]| {
+                            let u = &self.under_lateral[c];
+                            let cond = [
+                                ls.condense(lateral.compliance, &u[0], k),
+                                rs.condense(roll.compliance, &u[1], k),
+                            ];
+                            lateral.compliance = cond[0].compliance;
+                            roll.compliance = cond[1].compliance;
+                            cond
+                        });
                         let first = chs.len();
                         chs.extend([vertical, lateral, roll]);
                         (Some(first), None)
                     };
                     if s > x0 && s < x1 {
-                        cross = 0.0;
-                        lateral_support = None;
                         let pt = m.rail_point(rail, s).expect("inside");
                         let first = chs.len();
                         chs.push(Channel::from_dofs(
